@@ -34,6 +34,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(examples)
+include(cmake/install.cmake)
 
 if(TANDEM_BUILD_TESTS)
   enable_testing()

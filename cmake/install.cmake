@@ -1,0 +1,1 @@
+# Installs the libraries, headers and the CMake package (find_package(Tandem)).
