@@ -5,7 +5,8 @@ namespace tandem {
 
 Leaf::Leaf(std::shared_ptr<const Implementation> implementation, Parameters parameters)
     : Node(NodeKind::state), implementation_(std::move(implementation)), parameters_(std::move(parameters)) {
-  const StateSpec& spec = implementation_->spec;
+  const StateSpec spec = implementation_->instance_spec(parameters_);
+  validate_spec(implementation_->name, spec);
   outcomes_ = spec.outcomes;
   for (const auto& k : spec.input_keys) inputs_.push_back(k.name);
   for (const auto& k : spec.output_keys) outputs_.push_back(k.name);

@@ -17,9 +17,20 @@ namespace tandem {
 
 struct Implementation {
   std::string name;
+  /// The declaration. For states whose interface depends on their parameters (a decision's
+  /// outcomes, a flexible calculation's input keys) it lists the parameters and a representative
+  /// interface; `specialize` then gives the interface of one instantiation.
   StateSpec spec;
   std::function<std::unique_ptr<State>(const Parameters&)> create;
   std::string origin = "built-in";  ///< where it came from: "built-in" or the plugin's file
+  /// Optional: the interface of an instantiation with these (resolved) parameter values. It may
+  /// throw LogicError to reject a combination of values.
+  std::function<StateSpec(const Parameters&)> specialize;
+
+  /// The interface of an instantiation: `specialize(parameters)` when given, else `spec`.
+  [[nodiscard]] StateSpec instance_spec(const Parameters& parameters) const {
+    return specialize ? specialize(parameters) : spec;
+  }
 };
 
 template <typename T>
