@@ -1,7 +1,8 @@
 #include "tandem/core/builder.hpp"
 
 #include <algorithm>
-#include <set>
+#include <unordered_set>
+#include <unordered_map>
 
 namespace tandem {
 
@@ -43,7 +44,7 @@ template <typename Self>
 std::vector<std::unique_ptr<Node>> ContainerBuilder<Self>::take_children(const std::string& kind) {
   if (children_.empty()) throw LogicError("a " + kind + " needs at least one state");
   if (interface_.outcomes.empty()) throw LogicError("a " + kind + " needs at least one outcome");
-  std::set<std::string> names;
+  std::unordered_set<std::string> names;
   std::vector<std::unique_ptr<Node>> nodes;
   for (auto& [node, options] : children_) {
     const std::string name = node->name();
@@ -83,11 +84,11 @@ std::unique_ptr<StateMachine> StateMachineBuilder::build() {
   for (auto& c : children_) links.push_back(c.options.transitions);
   auto nodes = take_children(kind);
 
+  std::unordered_map<std::string_view, std::int32_t> by_name;
+  for (std::size_t i = 0; i < nodes.size(); ++i) by_name.emplace(nodes[i]->name(), static_cast<std::int32_t>(i));
   const auto index_of = [&](std::string_view name) -> std::int32_t {
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      if (nodes[i]->name() == name) return static_cast<std::int32_t>(i);
-    }
-    return -1;
+    const auto it = by_name.find(name);
+    return it == by_name.end() ? -1 : it->second;
   };
   std::size_t initial = 0;
   if (!initial_.empty()) {
