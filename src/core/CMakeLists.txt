@@ -11,6 +11,7 @@ add_library(tandem_core
   parameters.cpp
   registry.cpp
   spec.cpp
+  switch.cpp
   userdata.cpp
 )
 add_library(Tandem::core ALIAS tandem_core)

@@ -28,6 +28,7 @@ void Leaf::start(Behavior& behavior) {
 }
 
 void Leaf::stop(Behavior& behavior) {
+  if (!state_) return;  // moved into a newer version by a switch: it stops there
   Context ctx(*this, behavior);
   behavior.set_current(this);
   try {

@@ -75,6 +75,7 @@ std::string_view to_string(BehaviorStatus status) noexcept {
     case BehaviorStatus::finished: return "finished";
     case BehaviorStatus::failed: return "failed";
     case BehaviorStatus::preempted: return "preempted";
+    case BehaviorStatus::switched: return "switched";
   }
   return "idle";
 }

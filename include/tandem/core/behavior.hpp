@@ -16,7 +16,8 @@
 
 namespace tandem {
 
-enum class BehaviorStatus : std::uint8_t { idle, running, finished, failed, preempted };
+/// `switched`: a newer version took over the running state (switch_behavior).
+enum class BehaviorStatus : std::uint8_t { idle, running, finished, failed, preempted, switched };
 [[nodiscard]] std::string_view to_string(BehaviorStatus status) noexcept;
 
 struct BehaviorOptions {
@@ -87,6 +88,7 @@ public:
   void set_current(const Node* node) noexcept { current_ = node; }
 
 private:
+  friend class SwitchProcedure;
   void bind(Container& container, Container* parent);
   void index(Node& node, Container* parent, std::string path);
   void apply(const Command& command);

@@ -129,6 +129,7 @@ protected:
 
 private:
   friend class Behavior;
+  friend class SwitchProcedure;
   void exit_with(TickContext& tc, Outcome outcome);
   void deactivate(TickContext& tc);
 
@@ -205,6 +206,7 @@ protected:
 
 private:
   friend class Node;
+  friend class SwitchProcedure;
   Time next_due_ = Time::max();
   std::shared_ptr<const Implementation> implementation_;
   Parameters parameters_;
@@ -254,6 +256,7 @@ protected:
   void exit(TickContext& tc) override;   ///< copies output keys out to the parent's userdata
   void pause_hook(Behavior& behavior, bool pause, bool edge) override;
 
+  friend class SwitchProcedure;
   ContainerInterface interface_;
   std::vector<std::unique_ptr<Node>> children_;
   Userdata userdata_;
@@ -293,6 +296,7 @@ protected:
   [[nodiscard]] Time schedule() const noexcept override;
 
 private:
+  friend class SwitchProcedure;
   std::vector<std::vector<Target>> transitions_;
   std::size_t initial_;
   std::int32_t active_ = -1;
@@ -309,6 +313,7 @@ protected:
   void exit(TickContext& tc) override;
 
 private:
+  friend class SwitchProcedure;
   void suspend_others(TickContext& tc, bool suspend);
   bool suspending_ = false;
 };
@@ -339,6 +344,7 @@ protected:
   [[nodiscard]] Time schedule() const noexcept override;
 
 private:
+  friend class SwitchProcedure;
   [[nodiscard]] Outcome satisfied() const noexcept;
   std::vector<Condition> conditions_;
   std::vector<Outcome> results_;
