@@ -15,5 +15,6 @@
 #include "tandem/core/registry.hpp"
 #include "tandem/core/spec.hpp"
 #include "tandem/core/state.hpp"
+#include "tandem/core/switch.hpp"
 #include "tandem/core/userdata.hpp"
 #include "tandem/core/value.hpp"
