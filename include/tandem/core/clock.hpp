@@ -22,6 +22,8 @@ public:
   [[nodiscard]] virtual Time now() const = 0;
   /// Returns at or after `t` (immediately when `t` has passed).
   virtual void sleep_until(Time t) = 0;
+  /// False for simulated time: an executive then never waits on a real timer.
+  [[nodiscard]] virtual bool real_time() const noexcept { return true; }
 };
 
 class SteadyClock final : public Clock {
@@ -43,6 +45,7 @@ public:
     if (t > now_) now_ = t;
   }
   void advance(Duration d) { now_ += d; }
+  [[nodiscard]] bool real_time() const noexcept override { return false; }
 
 private:
   Time now_;
