@@ -62,6 +62,8 @@ public:
   [[nodiscard]] const std::string& failure_path() const noexcept { return failure_path_; }
 
   [[nodiscard]] Autonomy autonomy() const noexcept { return autonomy_; }
+  /// Sets the level the behavior starts with; once it runs, the level changes by command only.
+  void set_initial_autonomy(Autonomy level);
   [[nodiscard]] bool paused() const noexcept { return paused_; }
   [[nodiscard]] Container& root() noexcept { return *root_; }
   [[nodiscard]] const Container& root() const noexcept { return *root_; }
