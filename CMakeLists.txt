@@ -33,6 +33,10 @@ endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(src)
+option(TANDEM_BUILD_APPS "Build the tandem command" ON)
+if(TANDEM_BUILD_APPS AND TARGET tandem_model AND TARGET tandem_states)
+  add_subdirectory(apps)
+endif()
 add_subdirectory(examples)
 include(cmake/install.cmake)
 
