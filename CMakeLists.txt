@@ -34,7 +34,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(src)
 option(TANDEM_BUILD_APPS "Build the tandem command" ON)
-if(TANDEM_BUILD_APPS AND TARGET tandem_model AND TARGET tandem_states)
+if(TANDEM_BUILD_APPS AND TARGET tandem_model AND TARGET tandem_states AND EXISTS ${PROJECT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
 add_subdirectory(examples)
