@@ -1,0 +1,902 @@
+// Reading behavior documents: libfyaml's event stream, read by recursive descent straight into the
+// model (no intermediate tree), which is what makes loading fast. Every deviation from the format is
+// a diagnostic at the event's line and column; reading goes on after an error where it can, so one
+// pass reports every mistake, and stops only on broken YAML.
+//
+// Format versions: `format_` holds the version the document declares. Version 1 is the only one so
+// far; when the format changes, the handlers below branch on `format_` so that older files still read.
+
+#include <libfyaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <memory>
+
+#include "scalar.hpp"
+#include "tandem/model/yaml.hpp"
+
+namespace tandem::model {
+
+namespace {
+
+using detail::resolve_plain;
+
+constexpr int max_depth = 64;
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+template <typename Range>
+std::string join(const Range& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
+struct ParserDeleter {
+  void operator()(fy_parser* p) const noexcept { fy_parser_destroy(p); }
+};
+struct DiagDeleter {
+  void operator()(fy_diag* d) const noexcept { fy_diag_destroy(d); }
+};
+
+/// The keys a state may have, and which kinds of state each applies to.
+enum KeyFor : unsigned {
+  for_leaf = 1,
+  for_behavior = 2,
+  for_machine = 4,  // state machine and priority containers
+  for_concurrency = 8,
+  for_root = 16,
+  for_child = for_leaf | for_behavior | for_machine | for_concurrency,
+  for_container = for_machine | for_concurrency,
+};
+
+struct StateKey {
+  std::string_view name;
+  unsigned applies;
+};
+
+constexpr std::array state_keys{
+    StateKey{"name", for_child},
+    StateKey{"implementation", for_leaf},
+    StateKey{"container", for_container | for_root},
+    StateKey{"behavior", for_behavior},
+    StateKey{"parameters", for_leaf | for_behavior},
+    StateKey{"outcomes", for_container},
+    StateKey{"input_keys", for_container},
+    StateKey{"output_keys", for_container},
+    StateKey{"userdata", for_container},
+    StateKey{"initial", for_machine | for_root},
+    StateKey{"states", for_container | for_root},
+    StateKey{"conditions", for_concurrency | for_root},
+    StateKey{"transitions", for_child},
+    StateKey{"autonomy", for_child},
+    StateKey{"remapping", for_child},
+    StateKey{"rate", for_leaf},
+    StateKey{"position", for_child},
+    StateKey{"layout", for_container | for_root},
+};
+
+class Reader {
+ public:
+  Reader(std::string_view text, std::string file, std::vector<Diagnostic>& out)
+      : text_(text), file_(std::move(file)), out_(out) {}
+
+  void read(Document& doc) {
+    doc.file = file_;
+    if (const std::size_t bad = detail::invalid_utf8(text_); bad != std::string_view::npos) {
+      error("encoding-invalid",
+            "the text is not valid UTF-8 (byte " + std::to_string(bad) + "): save the file as UTF-8",
+            location_of_offset(bad));
+      return;
+    }
+    if (!open()) return;
+    // STREAM_START, then a document, or STREAM_END for empty text.
+    if (!next()) return;
+    if (!next()) return;
+    if (type() == FYET_STREAM_END) {
+      error("missing-field", "the file is empty: a behavior document starts with 'format: 1'", {1, 1});
+      return;
+    }
+    if (type() != FYET_DOCUMENT_START) return;  // cannot happen after a good STREAM_START
+    if (!next()) return;
+    doc.where = here();
+    document(doc);
+    if (fatal_) return finish();
+    if (!next()) return finish();  // DOCUMENT_END
+    if (!next()) return finish();
+    if (type() == FYET_DOCUMENT_START) {
+      error("yaml-unsupported", "the file holds more than one YAML document: put each behavior in its own file",
+            here());
+    }
+    finish();
+  }
+
+ private:
+  // ---- events ----
+
+  bool open() {
+    fy_diag_cfg dcfg;
+    fy_diag_cfg_default(&dcfg);
+    dcfg.fp = nullptr;
+    dcfg.output_fn = [](fy_diag*, void*, const char*, size_t) {};
+    diag_.reset(fy_diag_create(&dcfg));
+    if (!diag_) return internal("cannot create the YAML diagnostics");
+    fy_diag_set_collect_errors(diag_.get(), true);
+    fy_parse_cfg cfg{};
+    cfg.flags = static_cast<fy_parse_cfg_flags>(FYPCF_QUIET | FYPCF_COLLECT_DIAG | FYPCF_DEFAULT_VERSION_1_2);
+    cfg.diag = diag_.get();
+    parser_.reset(fy_parser_create(&cfg));
+    if (!parser_) return internal("cannot create the YAML parser");
+    if (fy_parser_set_string(parser_.get(), text_.data(), text_.size()) != 0) {
+      return internal("cannot hand the text to the YAML parser");
+    }
+    return true;
+  }
+
+  bool internal(const std::string& what) {
+    error("yaml-syntax", what, {});
+    fatal_ = true;
+    return false;
+  }
+
+  /// Moves to the next event. False (and fatal_) on a syntax error or the end of the stream.
+  bool next() {
+    if (fatal_) return false;
+    event_.reset();
+    fy_event* e = fy_parser_parse(parser_.get());
+    if (!e) {
+      fatal_ = true;
+      syntax_error();
+      return false;
+    }
+    event_ = EventPtr(e, EventDeleter{parser_.get()});
+    check_properties();
+    return true;
+  }
+
+  void syntax_error() {
+    // What was said before the YAML broke may follow from the break: the break alone is reported.
+    out_.clear();
+    void* it = nullptr;
+    bool any = false;
+    while (const fy_diag_error* de = fy_diag_errors_iterate(diag_.get(), &it)) {
+      if (any) break;  // the first error is the cause; the rest follow from it
+      any = true;
+      std::string msg = de->msg ? de->msg : "malformed YAML";
+      error("yaml-syntax", "the YAML is malformed: " + msg,
+            {static_cast<std::uint32_t>(std::max(de->line, 1)), static_cast<std::uint32_t>(std::max(de->column, 1))});
+    }
+    if (!any && fy_parser_get_stream_error(parser_.get())) {
+      error("yaml-syntax", "the YAML is malformed", location_of_offset(text_.size()));
+    }
+  }
+
+  /// Anchors, aliases and tags: the format uses none but `!param` on parameter values.
+  void check_properties() {
+    fy_token* anchor = nullptr;
+    fy_token* tag = nullptr;
+    param_tag_ = false;
+    switch (type()) {
+      case FYET_SCALAR:
+        anchor = event_->scalar.anchor;
+        tag = event_->scalar.tag;
+        break;
+      case FYET_MAPPING_START:
+        anchor = event_->mapping_start.anchor;
+        tag = event_->mapping_start.tag;
+        break;
+      case FYET_SEQUENCE_START:
+        anchor = event_->sequence_start.anchor;
+        tag = event_->sequence_start.tag;
+        break;
+      case FYET_ALIAS:
+        error("yaml-unsupported", "aliases (*name) are not supported in behavior documents: write the value out",
+              here());
+        return;
+      default: return;
+    }
+    if (anchor) {
+      error("yaml-unsupported", "anchors (&name) are not supported in behavior documents: write the value out",
+            token_location(anchor));
+    }
+    if (tag) {
+      std::size_t hl = 0, sl = 0;
+      const char* h = fy_tag_token_handle(tag, &hl);
+      const char* s = fy_tag_token_suffix(tag, &sl);
+      const std::string_view handle(h ? h : "", h ? hl : 0), suffix(s ? s : "", s ? sl : 0);
+      if (type() == FYET_SCALAR && handle == "!" && suffix == "param") {
+        param_tag_ = true;
+      } else {
+        error("yaml-unsupported",
+              "the tag '" + std::string(handle) + std::string(suffix) +
+                  "' is not supported: the only tag of the format is !param, on parameter values",
+              token_location(tag));
+      }
+    }
+  }
+
+  [[nodiscard]] fy_event_type type() const noexcept { return event_ ? event_->type : FYET_NONE; }
+
+  [[nodiscard]] Location here() const noexcept {
+    const fy_mark* m = event_ ? fy_event_start_mark(event_.get()) : nullptr;
+    if (!m) return {};
+    return {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
+  }
+
+  [[nodiscard]] Location token_location(fy_token* token) const noexcept {
+    const fy_mark* m = fy_token_start_mark(token);
+    if (!m) return here();
+    return {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
+  }
+
+  [[nodiscard]] Location location_of_offset(std::size_t offset) const noexcept {
+    Location l{1, 1};
+    for (std::size_t i = 0; i < offset && i < text_.size(); ++i) {
+      if (text_[i] == '\n') {
+        ++l.line;
+        l.column = 1;
+      } else {
+        ++l.column;
+      }
+    }
+    return l;
+  }
+
+  /// The current scalar's text (valid until the next event).
+  [[nodiscard]] std::string_view text() const noexcept {
+    std::size_t len = 0;
+    const char* t = fy_token_get_text(event_->scalar.value, &len);
+    return t ? std::string_view(t, len) : std::string_view{};
+  }
+
+  [[nodiscard]] bool plain() const noexcept { return fy_token_scalar_style(event_->scalar.value) == FYSS_PLAIN; }
+
+  /// Skips the node the current event starts; leaves the current event at its last event.
+  void skip() {
+    if (type() != FYET_MAPPING_START && type() != FYET_SEQUENCE_START) return;
+    int depth = 1;
+    while (depth > 0 && next()) {
+      if (type() == FYET_MAPPING_START || type() == FYET_SEQUENCE_START) ++depth;
+      if (type() == FYET_MAPPING_END || type() == FYET_SEQUENCE_END) --depth;
+    }
+  }
+
+  void error(std::string code, std::string message, Location where) {
+    out_.push_back({Severity::error, std::move(code), std::move(message), {}, file_, where});
+  }
+
+  void finish() {
+    if (future_) {
+      // A newer format may have any key: the only useful thing to say is which version it is.
+      Diagnostic d = *future_;
+      out_.erase(out_.begin() + static_cast<std::ptrdiff_t>(first_diagnostic_), out_.end());
+      out_.push_back(std::move(d));
+    }
+  }
+
+  // ---- shapes ----
+
+  [[nodiscard]] static const char* shape(fy_event_type t) noexcept {
+    switch (t) {
+      case FYET_MAPPING_START: return "a mapping";
+      case FYET_SEQUENCE_START: return "a list";
+      case FYET_SCALAR: return "a scalar";
+      case FYET_ALIAS: return "an alias";
+      default: return "nothing";
+    }
+  }
+
+  /// True when the current event starts a node of type `want`; else reports and skips the node.
+  bool expect(fy_event_type want, std::string_view what) {
+    if (type() == want) return true;
+    error("wrong-type", std::string(what) + " must be " + shape(want) + ", not " + shape(type()) + described(), here());
+    skip();
+    return false;
+  }
+
+  [[nodiscard]] std::string described() const {
+    if (type() != FYET_SCALAR) return "";
+    std::string t(text().substr(0, 40));
+    return " ('" + t + "')";
+  }
+
+  /// Reads a mapping: `on_key(key, where)` is called with the current event at the value's first
+  /// event and must consume the value. Reports non-scalar and duplicate keys.
+  template <typename F>
+  void mapping(std::string_view what, F&& on_key) {
+    if (!expect(FYET_MAPPING_START, what)) return;
+    std::vector<std::string> seen;
+    while (next()) {
+      if (type() == FYET_MAPPING_END) return;
+      if (type() != FYET_SCALAR) {
+        error("wrong-type", "the keys of " + std::string(what) + " must be names, not " + shape(type()), here());
+        skip();
+        if (!next()) return;
+        skip();
+        continue;
+      }
+      std::string key(text());
+      const Location where = here();
+      if (param_tag_) error("yaml-unsupported", "!param applies to parameter values, not to keys", where);
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        error("duplicate-key", "'" + key + "' appears twice in " + std::string(what) + ": keep one", where);
+        if (!next()) return;
+        skip();
+        continue;
+      }
+      seen.push_back(key);
+      if (!next()) return;
+      on_key(key, where);
+    }
+  }
+
+  template <typename F>
+  void sequence(std::string_view what, F&& on_item) {
+    if (!expect(FYET_SEQUENCE_START, what)) return;
+    while (next()) {
+      if (type() == FYET_SEQUENCE_END) return;
+      on_item();
+    }
+  }
+
+  void unknown_key(const std::string& key, Location where, std::string_view in,
+                   std::initializer_list<std::string_view> known) {
+    std::string best;
+    std::size_t best_distance = 3;
+    for (auto k : known) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_distance) best_distance = d, best = k;
+    }
+    error("unknown-key",
+          "'" + key + "' is not a key of " + std::string(in) +
+              (best.empty() ? " (known: " + join(known) + ")" : ": did you mean '" + best + "'?"),
+          where);
+    skip();
+  }
+
+  /// A scalar as text. Plain null (~, null, nothing) reads as "".
+  std::optional<std::string> string(std::string_view what) {
+    if (!expect(FYET_SCALAR, what)) return std::nullopt;
+    no_param_tag(what);
+    if (plain() && resolve_plain(text()).is_null()) return std::string{};
+    return std::string(text());
+  }
+
+  void no_param_tag(std::string_view what) {
+    if (param_tag_) {
+      error("yaml-unsupported", "!param applies to parameter values of states, not to " + std::string(what), here());
+    }
+  }
+
+  std::optional<double> number(std::string_view what) {
+    if (!expect(FYET_SCALAR, what)) return std::nullopt;
+    no_param_tag(what);
+    if (plain()) {
+      const Value v = resolve_plain(text());
+      if (v.is_number()) return v.get<double>();
+    }
+    error("wrong-type", std::string(what) + " must be a number, not '" + std::string(text().substr(0, 40)) + "'",
+          here());
+    return std::nullopt;
+  }
+
+  /// A list of names.
+  std::vector<Name> names(std::string_view what) {
+    std::vector<Name> out;
+    sequence(what, [&] {
+      const Location where = here();
+      if (auto s = string(std::string(what) + " items")) out.push_back({std::move(*s), where});
+    });
+    return out;
+  }
+
+  std::vector<std::string> strings(std::string_view what) {
+    std::vector<std::string> out;
+    sequence(what, [&] {
+      if (auto s = string(std::string(what) + " items")) out.push_back(std::move(*s));
+    });
+    return out;
+  }
+
+  /// Any YAML value, as the JSON value it denotes.
+  Value value(std::string_view what, int depth = 0) {
+    if (depth > max_depth) {
+      error("wrong-type", std::string(what) + " is nested too deeply (more than 64 levels)", here());
+      skip();
+      return nullptr;
+    }
+    switch (type()) {
+      case FYET_SCALAR: no_param_tag(what); return plain() ? resolve_plain(text()) : Value(std::string(text()));
+      case FYET_SEQUENCE_START: {
+        Value out = Value::array();
+        sequence(what, [&] { out.push_back(value(what, depth + 1)); });
+        return out;
+      }
+      case FYET_MAPPING_START: {
+        Value out = Value::object();
+        mapping(what, [&](const std::string& key, Location) { out[key] = value(what, depth + 1); });
+        return out;
+      }
+      default: return nullptr;  // an alias, already reported
+    }
+  }
+
+  std::optional<Position> position(std::string_view what) {
+    if (!expect(FYET_SEQUENCE_START, what)) return std::nullopt;
+    const Location where = here();
+    std::vector<double> xy;
+    bool ok = true;
+    while (next()) {
+      if (type() == FYET_SEQUENCE_END) break;
+      if (auto d = number(std::string(what) + " coordinates")) {
+        xy.push_back(*d);
+      } else {
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    if (xy.size() != 2) {
+      error("wrong-type", std::string(what) + " must be two numbers [x, y], not " + std::to_string(xy.size()), where);
+      return std::nullopt;
+    }
+    return Position{xy[0], xy[1]};
+  }
+
+  // ---- the document ----
+
+  void document(Document& doc) {
+    if (type() != FYET_MAPPING_START) {
+      error("wrong-type",
+            std::string("a behavior document must be a mapping starting with 'format: 1', not ") + shape(type()) +
+                described(),
+            here());
+      skip();
+      return;
+    }
+    first_diagnostic_ = out_.size();
+    bool has_format = false, has_root = false;
+    mapping("the document", [&](const std::string& key, Location where) {
+      if (key == "format") {
+        has_format = true;
+        read_format(doc);
+      } else if (key == "name") {
+        if (auto s = string("name")) doc.name = std::move(*s);
+      } else if (key == "description") {
+        if (auto s = string("description")) doc.description = std::move(*s);
+      } else if (key == "author") {
+        if (auto s = string("author")) doc.author = std::move(*s);
+      } else if (key == "date") {
+        if (auto s = string("date")) doc.date = std::move(*s);
+      } else if (key == "tags") {
+        doc.tags = strings("tags");
+      } else if (key == "parameters") {
+        sequence("parameters", [&] { doc.parameters.push_back(parameter()); });
+      } else if (key == "interface") {
+        interface(doc.interface);
+      } else if (key == "userdata") {
+        doc.userdata = userdata("userdata");
+      } else if (key == "root") {
+        has_root = true;
+        doc.root.where = here();
+        State holder;
+        state(holder, for_root, 0);
+        doc.root = std::move(holder.container);
+      } else {
+        unknown_key(
+            key, where, "a behavior document",
+            {"format", "name", "description", "author", "date", "tags", "parameters", "interface", "userdata", "root"});
+      }
+    });
+    if (fatal_) return;
+    if (!has_format) {
+      error("format-missing",
+            "the document does not say its format version: add 'format: " + std::to_string(current_format) +
+                "' as its first line",
+            doc.where);
+    }
+    if (!has_root) error("missing-field", "the document has no 'root' container: add one", doc.where);
+  }
+
+  void read_format(Document& doc) {
+    const Location where = here();
+    if (type() == FYET_SCALAR && plain()) {
+      const Value v = resolve_plain(text());
+      if (v.is_number_integer() && v.get<std::int64_t>() >= 1) {
+        const auto version = v.get<std::int64_t>();
+        if (version > current_format) {
+          future_ = Diagnostic{Severity::error,
+                               "format-unsupported",
+                               "the document is written in format " + std::to_string(version) +
+                                   ", but this Tandem reads formats up to " + std::to_string(current_format) +
+                                   ": update Tandem to read it",
+                               {},
+                               file_,
+                               where};
+        } else {
+          doc.format = static_cast<int>(version);
+          format_ = doc.format;
+        }
+        return;
+      }
+    }
+    error("format-unsupported",
+          "the format version must be a positive whole number such as " + std::to_string(current_format) + described(),
+          where);
+    skip();
+  }
+
+  BehaviorParameter parameter() {
+    BehaviorParameter p;
+    p.where = here();
+    bool has_type = false;
+    mapping("a behavior parameter", [&](const std::string& key, Location where) {
+      if (key == "name") {
+        if (auto s = string("the parameter name")) p.name = std::move(*s);
+      } else if (key == "type") {
+        has_type = true;
+        if (auto s = string("the parameter type")) {
+          if (auto t = parse_parameter_type(*s)) {
+            p.type = *t;
+          } else {
+            error("bad-value",
+                  "the parameter type '" + *s + "' does not exist: use enum, number, integer, bool, text or yaml",
+                  here());
+          }
+        }
+      } else if (key == "label") {
+        if (auto s = string("the parameter label")) p.label = std::move(*s);
+      } else if (key == "hint") {
+        if (auto s = string("the parameter hint")) p.hint = std::move(*s);
+      } else if (key == "default") {
+        p.default_value = value("the parameter default");
+      } else if (key == "min") {
+        p.min = number("min");
+      } else if (key == "max") {
+        p.max = number("max");
+      } else if (key == "options") {
+        p.options = strings("options");
+      } else {
+        unknown_key(key, where, "a behavior parameter",
+                    {"name", "type", "label", "hint", "default", "min", "max", "options"});
+      }
+    });
+    if (!has_type && !fatal_) {
+      error("missing-field",
+            "the behavior parameter '" + p.name +
+                "' has no type: add 'type:' (enum, number, integer, bool, text or yaml)",
+            p.where);
+    }
+    return p;
+  }
+
+  void interface(Interface& itf) {
+    mapping("the interface", [&](const std::string& key, Location where) {
+      if (key == "outcomes") {
+        itf.outcomes = names("outcomes");
+      } else if (key == "input_keys") {
+        itf.input_keys = names("input_keys");
+      } else if (key == "output_keys") {
+        itf.output_keys = names("output_keys");
+      } else {
+        unknown_key(key, where, "the interface", {"outcomes", "input_keys", "output_keys"});
+      }
+    });
+  }
+
+  std::vector<UserdataEntry> userdata(std::string_view what) {
+    std::vector<UserdataEntry> out;
+    mapping(what, [&](const std::string& key, Location where) {
+      out.push_back({key, value("the default of '" + key + "'"), where});
+    });
+    return out;
+  }
+
+  template <typename Item, typename Make>
+  std::vector<Item> string_map(std::string_view what, Make make) {
+    std::vector<Item> out;
+    mapping(what, [&](const std::string& key, Location where) {
+      if (auto s = string(std::string(what) + " of '" + key + "'")) out.push_back(make(key, std::move(*s), where));
+    });
+    return out;
+  }
+
+  std::vector<ParameterValue> parameter_values() {
+    std::vector<ParameterValue> out;
+    mapping("parameters", [&](const std::string& key, Location where) {
+      ParameterValue pv;
+      pv.name = key;
+      pv.where = where;
+      if (param_tag_) {
+        pv.reference = std::string(text());
+        if (pv.reference.empty()) {
+          error("bad-value", "!param needs the name of a behavior parameter: !param NAME", here());
+        }
+      } else {
+        pv.literal = value("the value of parameter '" + key + "'");
+      }
+      out.push_back(std::move(pv));
+    });
+    return out;
+  }
+
+  std::vector<AutonomyGuard> autonomy() {
+    std::vector<AutonomyGuard> out;
+    mapping("autonomy", [&](const std::string& key, Location where) {
+      if (auto s = string("the autonomy level of '" + key + "'")) {
+        if (auto level = parse_autonomy(*s)) {
+          out.push_back({key, *level, where});
+        } else {
+          error("bad-value",
+                "the autonomy level '" + *s + "' of outcome '" + key + "' does not exist: use off, low, high or full",
+                here());
+        }
+      }
+    });
+    return out;
+  }
+
+  std::vector<ConcurrencyCondition> conditions() {
+    std::vector<ConcurrencyCondition> out;
+    sequence("conditions", [&] {
+      ConcurrencyCondition c;
+      c.where = here();
+      bool has_outcome = false, has_when = false;
+      mapping("a concurrency condition", [&](const std::string& key, Location where) {
+        if (key == "outcome") {
+          has_outcome = true;
+          if (auto s = string("the condition's outcome")) c.outcome = std::move(*s);
+        } else if (key == "when") {
+          has_when = true;
+          c.when = string_map<Transition>("when", [](const std::string& child, std::string outcome, Location w) {
+            return Transition{child, std::move(outcome), w};
+          });
+        } else {
+          unknown_key(key, where, "a concurrency condition", {"outcome", "when"});
+        }
+      });
+      if (!fatal_ && (!has_outcome || !has_when)) {
+        error("missing-field",
+              std::string("a concurrency condition needs 'outcome:' (the container's outcome) and 'when:' (child: "
+                          "outcome, ...); this one has no ") +
+                  (has_outcome ? "'when'" : "'outcome'"),
+              c.where);
+      }
+      out.push_back(std::move(c));
+    });
+    return out;
+  }
+
+  void layout(ContainerLayout& l) {
+    mapping("layout", [&](const std::string& key, Location where) {
+      if (key == "outcomes") {
+        mapping("layout outcomes", [&](const std::string& outcome, Location) {
+          if (auto p = position("the position of outcome '" + outcome + "'")) l.outcomes.emplace_back(outcome, *p);
+        });
+      } else if (key == "notes") {
+        sequence("notes", [&] {
+          Note n;
+          n.where = here();
+          mapping("a note", [&](const std::string& k, Location w) {
+            if (k == "text") {
+              if (auto s = string("the note text")) n.text = std::move(*s);
+            } else if (k == "position") {
+              if (auto p = position("the note position")) n.position = *p;
+            } else if (k == "size") {
+              n.size = position("the note size");
+            } else {
+              unknown_key(k, w, "a note", {"text", "position", "size"});
+            }
+          });
+          l.notes.push_back(std::move(n));
+        });
+      } else {
+        unknown_key(key, where, "layout", {"outcomes", "notes"});
+      }
+    });
+  }
+
+  /// A state (or, with `for_root`, the root container). Reads every key, then checks which keys
+  /// fit the kind of state the keys say it is.
+  void state(State& s, unsigned place, int depth) {
+    s.where = here();
+    if (depth > max_depth) {
+      error("wrong-type", "containers are nested too deeply (more than 64 levels)", here());
+      skip();
+      return;
+    }
+    const bool root = place == for_root;
+    std::vector<std::pair<std::string_view, Location>> present;
+    int kinds = 0;
+    bool has_container = false;
+    mapping(root ? "the root container" : "a state", [&](const std::string& key, Location where) {
+      const auto it =
+          std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
+      if (it == state_keys.end()) {
+        unknown_key(key, where, root ? "the root container" : "a state",
+                    {"name", "implementation", "container", "behavior", "parameters", "transitions", "autonomy",
+                     "remapping", "rate", "position", "outcomes", "input_keys", "output_keys", "userdata", "initial",
+                     "states", "conditions", "layout"});
+        return;
+      }
+      present.emplace_back(it->name, where);
+      Container& c = s.container;
+      if (key == "name") {
+        if (auto v = string("the state name")) s.name = std::move(*v);
+      } else if (key == "implementation") {
+        ++kinds;
+        s.kind = StateKind::implementation;
+        if (auto v = string("the implementation")) s.implementation = std::move(*v);
+      } else if (key == "behavior") {
+        ++kinds;
+        s.kind = StateKind::behavior;
+        if (auto v = string("the embedded behavior's name")) s.implementation = std::move(*v);
+      } else if (key == "container") {
+        ++kinds;
+        has_container = true;
+        s.kind = StateKind::container;
+        if (auto v = string("the container kind")) {
+          if (auto k = parse_container_kind(*v)) {
+            c.kind = *k;
+          } else {
+            error("bad-value",
+                  "the container kind '" + *v + "' does not exist: use state_machine, concurrency or priority", here());
+          }
+        }
+      } else if (key == "parameters") {
+        s.parameters = parameter_values();
+      } else if (key == "outcomes") {
+        c.outcomes = names("outcomes");
+      } else if (key == "input_keys") {
+        c.input_keys = names("input_keys");
+      } else if (key == "output_keys") {
+        c.output_keys = names("output_keys");
+      } else if (key == "userdata") {
+        c.userdata = userdata("userdata");
+      } else if (key == "initial") {
+        const Location w = here();
+        if (auto v = string("the initial state")) c.initial = {std::move(*v), w};
+      } else if (key == "states") {
+        sequence("states", [&] {
+          c.states.emplace_back();
+          state(c.states.back(), for_child, depth + 1);
+        });
+      } else if (key == "conditions") {
+        c.conditions = conditions();
+      } else if (key == "layout") {
+        layout(c.layout);
+      } else if (key == "transitions") {
+        s.transitions =
+            string_map<Transition>("transitions", [](const std::string& outcome, std::string target, Location w) {
+              return Transition{outcome, std::move(target), w};
+            });
+      } else if (key == "remapping") {
+        s.remapping = string_map<KeyRemap>("remapping", [](const std::string& own, std::string to, Location w) {
+          return KeyRemap{own, std::move(to), w};
+        });
+      } else if (key == "autonomy") {
+        s.autonomy = autonomy();
+      } else if (key == "rate") {
+        s.rate_hz = number("rate");
+      } else if (key == "position") {
+        s.position = position("position");
+      }
+    });
+    if (fatal_) return;
+    if (root) {
+      s.kind = StateKind::container;
+      if (!has_container) {
+        error("missing-field",
+              "the root container does not say its kind: add 'container: state_machine' (or "
+              "concurrency, priority)",
+              s.where);
+      }
+    } else if (kinds != 1) {
+      error("state-kind",
+            (s.name.empty() ? std::string("a state") : "state '" + s.name + "'") +
+                (kinds == 0 ? " says neither 'implementation:', 'container:' nor 'behavior:': give it exactly one"
+                            : " has more than one of 'implementation:', 'container:' and 'behavior:': keep one"),
+            s.where);
+      return;
+    }
+    unsigned kind_bit = for_leaf;
+    switch (s.kind) {
+      case StateKind::implementation: kind_bit = for_leaf; break;
+      case StateKind::behavior: kind_bit = for_behavior; break;
+      case StateKind::container:
+        kind_bit = s.container.kind == ContainerKind::concurrency ? for_concurrency : for_machine;
+        break;
+    }
+    for (const auto& [key, where] : present) {
+      const auto it =
+          std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
+      const bool allowed = (it->applies & kind_bit) != 0 && (!root || (it->applies & for_root) != 0);
+      if (allowed) continue;
+      if (root && (key == "outcomes" || key == "input_keys" || key == "output_keys" || key == "userdata")) {
+        error("key-not-allowed",
+              "the root container's " + std::string(key) +
+                  " are the behavior's: write them under 'interface:' (outcomes and keys) or the top-level "
+                  "'userdata:'",
+              where);
+      } else {
+        error("key-not-allowed", "'" + std::string(key) + "' does not apply to " + what_kind(s, root), where);
+      }
+    }
+  }
+
+  static std::string what_kind(const State& s, bool root) {
+    if (root) return "the root " + std::string(to_string(s.container.kind)) + " container";
+    switch (s.kind) {
+      case StateKind::implementation: return "a state of an implementation";
+      case StateKind::behavior: return "an embedded behavior";
+      case StateKind::container: return "a " + std::string(to_string(s.container.kind)) + " container";
+    }
+    return "a state";
+  }
+
+  struct EventDeleter {
+    fy_parser* parser;
+    void operator()(fy_event* e) const noexcept { fy_parser_event_free(parser, e); }
+  };
+  using EventPtr = std::unique_ptr<fy_event, EventDeleter>;
+
+  std::string_view text_;
+  std::string file_;
+  std::vector<Diagnostic>& out_;
+  std::unique_ptr<fy_diag, DiagDeleter> diag_;
+  std::unique_ptr<fy_parser, ParserDeleter> parser_;
+  EventPtr event_{nullptr, EventDeleter{nullptr}};
+  bool fatal_ = false;
+  bool param_tag_ = false;
+  int format_ = current_format;
+  std::size_t first_diagnostic_ = 0;
+  std::optional<Diagnostic> future_;
+};
+
+}  // namespace
+
+ParseResult parse_document(std::string_view text, std::string file) {
+  ParseResult result;
+  Reader reader(text, std::move(file), result.diagnostics);
+  reader.read(result.document);
+  return result;
+}
+
+ParseResult load_document(const std::filesystem::path& file) {
+  const auto unreadable = [&](const std::string& why) {
+    ParseResult r;
+    r.document.file = file.string();
+    r.diagnostics.push_back({Severity::error, "file-unreadable", why, {}, file.string(), {}});
+    return r;
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) return unreadable("it is a directory, not a behavior document");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return unreadable("the file cannot be opened: " + std::string(std::strerror(errno)));
+  std::string text;
+  if (const auto size = std::filesystem::file_size(file, ec); !ec) text.reserve(static_cast<std::size_t>(size));
+  text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) return unreadable("the file cannot be read: " + std::string(std::strerror(errno)));
+  return parse_document(text, file.string());
+}
+
+}  // namespace tandem::model
