@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev
-  libyaml-cpp-dev
+  libfyaml-dev
   libboost-dev
   libcli11-dev
   libfmt-dev
