@@ -32,11 +32,11 @@ std::uint32_t active_checksum(std::vector<StateId> ids) noexcept {
 
 /// Forwards the events of whichever behavior runs to the executive's listeners.
 class Executive::Relay final : public Observer {
-public:
+ public:
   explicit Relay(Executive& e) : e_(e) {}
   void on_event(const Event& event) override { e_.on_behavior_event(event); }
 
-private:
+ private:
   Executive& e_;
 };
 
@@ -62,7 +62,9 @@ Executive::~Executive() {
   }
 }
 
-void Executive::add_listener(Listener& listener) { listeners_.push_back(&listener); }
+void Executive::add_listener(Listener& listener) {
+  listeners_.push_back(&listener);
+}
 
 void Executive::enqueue(Task task) {
   {
@@ -168,7 +170,8 @@ void Executive::switch_to(Preparation prepare, CommandId command) {
     enqueue([this, ready, error, command] {
       switch_pending_ = false;
       if (!error.empty()) return report(Status::error, "switch refused: the new version " + error, command);
-      if (!behavior_ || !behavior_->running()) return report(Status::error, "switch refused: no behavior is running", command);
+      if (!behavior_ || !behavior_->running())
+        return report(Status::error, "switch refused: no behavior is running", command);
       // At the tick boundary: B has just finished a tick and will not tick again until this returns.
       if (auto refusal = switch_behavior(*behavior_, *ready->behavior)) {
         return report(Status::error,
@@ -301,6 +304,10 @@ void Executive::run() {
     if (clock_.real_time()) {
       const auto delay = wake - clock_.now();
       wake_.wait_for(lock, std::max(delay, Duration::zero()), [&] { return stopping_ || !inbox_.empty(); });
+    } else if (!behavior_ || !behavior_->running() || behavior_->next_due() == Time::max()) {
+      // Simulated time moves only while a behavior has something to do: waiting for a start, a
+      // preparation or the operator takes no simulated time.
+      wake_.wait(lock, [&] { return stopping_ || !inbox_.empty(); });
     } else {
       lock.unlock();
       clock_.sleep_until(wake);

@@ -28,10 +28,10 @@ enum class Status : std::uint8_t { ready, started, running, finished, failed, sw
 
 struct StatusReport {
   Status status = Status::ready;
-  std::string behavior;        ///< the behavior's name
+  std::string behavior;           ///< the behavior's name
   std::uint32_t behavior_id = 0;  ///< id of the running version (hash of its document)
-  std::string detail;          ///< outcome when finished; reason when failed or refused
-  CommandId command = 0;       ///< the start or switch command this answers, if any
+  std::string detail;             ///< outcome when finished; reason when failed or refused
+  CommandId command = 0;          ///< the start or switch command this answers, if any
 };
 
 /// Sent once per heartbeat period: enough for a station to tell whether its mirror is in sync.
@@ -47,7 +47,7 @@ struct Heartbeat {
 
 /// Receives everything the executive reports, on the tick thread; must not block.
 class Listener {
-public:
+ public:
   virtual ~Listener() = default;
   virtual void on_event(const Event& /*event*/) {}
   virtual void on_status(const StatusReport& /*report*/) {}
@@ -94,7 +94,7 @@ struct Snapshot {
 };
 
 class Executive {
-public:
+ public:
   explicit Executive(Clock& clock, Options options = {});
   Executive(const Executive&) = delete;
   Executive& operator=(const Executive&) = delete;
@@ -128,7 +128,7 @@ public:
   /// One iteration of the loop without waiting: tests drive the executive with this.
   void spin_once();
 
-private:
+ private:
   using Task = std::function<void()>;
   void enqueue(Task task);
   void enqueue_work(Task task);

@@ -1,0 +1,27 @@
+// The state library every sub-command uses, and parsing of NAME=VALUE arguments.
+
+#include <iostream>
+
+#include "app.hpp"
+#include "tandem/states/generic.hpp"
+
+namespace tandem::app {
+
+std::shared_ptr<StateRegistry> load_library(const Shared& /*shared*/, bool /*quiet*/) {
+  auto registry = std::make_shared<StateRegistry>();
+  states::register_generic_states(*registry);
+  return registry;
+}
+
+std::pair<std::string, Value> parse_assignment(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw CLI::ValidationError("'" + text + "'", "expected NAME=VALUE");
+  }
+  const std::string name = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  Value typed = Value::parse(value, nullptr, false);
+  return {name, typed.is_discarded() ? Value(value) : typed};
+}
+
+}  // namespace tandem::app
