@@ -170,6 +170,10 @@ class Reader {
       return false;
     }
     event_ = EventPtr(e, EventDeleter{parser_.get()});
+    // Events without a place of their own (an empty value) take the place of the one before.
+    if (const fy_mark* m = fy_event_start_mark(e)) {
+      here_ = {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
+    }
     check_properties();
     return true;
   }
@@ -237,11 +241,7 @@ class Reader {
 
   [[nodiscard]] fy_event_type type() const noexcept { return event_ ? event_->type : FYET_NONE; }
 
-  [[nodiscard]] Location here() const noexcept {
-    const fy_mark* m = event_ ? fy_event_start_mark(event_.get()) : nullptr;
-    if (!m) return {};
-    return {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
-  }
+  [[nodiscard]] Location here() const noexcept { return here_; }
 
   [[nodiscard]] Location token_location(fy_token* token) const noexcept {
     const fy_mark* m = fy_token_start_mark(token);
@@ -719,6 +719,7 @@ class Reader {
   /// fit the kind of state the keys say it is.
   void state(State& s, unsigned place, int depth) {
     s.where = here();
+    s.container.where = s.where;
     if (depth > max_depth) {
       error("wrong-type", "containers are nested too deeply (more than 64 levels)", here());
       skip();
@@ -865,6 +866,7 @@ class Reader {
   std::unique_ptr<fy_diag, DiagDeleter> diag_;
   std::unique_ptr<fy_parser, ParserDeleter> parser_;
   EventPtr event_{nullptr, EventDeleter{nullptr}};
+  Location here_{1, 1};
   bool fatal_ = false;
   bool param_tag_ = false;
   int format_ = current_format;

@@ -10,7 +10,7 @@
 
 #include "tandem/core.hpp"
 
-namespace tandem::model::testing {
+namespace tandem::model::fixtures {
 
 class StandIn final : public tandem::State {
  public:
@@ -144,4 +144,4 @@ inline StateRegistry generic_stand_ins() {
   return r;
 }
 
-}  // namespace tandem::model::testing
+}  // namespace tandem::model::fixtures
