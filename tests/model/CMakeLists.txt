@@ -9,3 +9,4 @@ if(MODEL_TESTS)
     target_compile_definitions(tandem-model-tests PRIVATE TANDEM_HAVE_GENERIC_STATES=1)
   endif()
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/plugin.cmake)  # plugins: test plugins, probe, package test
