@@ -604,9 +604,9 @@ concept HasId = requires(T t) {
   { t.id } -> std::same_as<CommandId&>;
 };
 
-/// Checks that need the whole message.
+/// Checks that need the whole message; fills in what may be left out.
 template <class M>
-void check(const M& m, Reader& reader) {
+void check(M& m, Reader& reader) {
   if constexpr (HasId<M>) {
     if (m.id == 0) reader.fail_whole("id", "command id 0 is reserved: every command needs an id");
     if (m.id > max_command_id) {
@@ -614,6 +614,8 @@ void check(const M& m, Reader& reader) {
     }
   }
   if constexpr (std::is_same_v<M, Start>) {
+    if (m.parameters.is_null()) m.parameters = Value::object();
+    if (m.inputs.is_null()) m.inputs = Value::object();
     if (!m.parameters.is_object()) {
       reader.fail_whole("parameters",
                         std::string("expected a map of parameter values, got ") + type_name(m.parameters));

@@ -439,6 +439,7 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
 
   void on_write(const beast::error_code& ec) {
     writing_ = false;
+    if (finished_) return;
     if (ec) {
       finish(reason_of(ec, ws_, "the client"));
       return;
@@ -453,8 +454,7 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
     if (finished_) return;
     finished_ = true;
     hello_timer_.cancel();
-    queue_.clear();
-    queued_bytes_ = 0;
+    // The queue stays: a write in progress still uses its first frame. It goes with the session.
     server_.ended(*this, reason);
   }
 
@@ -682,7 +682,7 @@ class WebSocketClient::Impl {
     Message message;
     FeedbackHandler on_feedback;
     SteadyTime sent{};
-    bool ever_sent = false;
+    unsigned copies = 0;  // how often it was written
   };
   using ConnectionPtr = std::shared_ptr<Connection>;
 
@@ -927,14 +927,14 @@ void WebSocketClient::Impl::submit(Message message, FeedbackHandler on_feedback)
     call(on_feedback, refused);
     return;
   }
-  outstanding_.push_back({*id, std::move(message), std::move(on_feedback), {}, false});
+  outstanding_.push_back({*id, std::move(message), std::move(on_feedback), {}, 0});
   outstanding_count_ = outstanding_.size();
   if (open) transmit(connection_, outstanding_.back());
 }
 
 void WebSocketClient::Impl::transmit(const ConnectionPtr& c, Pending& pending) {
-  if (pending.ever_sent) count([](ClientStats& s) { ++s.retransmissions; });
-  pending.ever_sent = true;
+  if (pending.copies > 0) count([](ClientStats& s) { ++s.retransmissions; });
+  ++pending.copies;
   pending.sent = std::chrono::steady_clock::now();
   write(c, encode(pending.message, options_.encoding));
 }
@@ -993,7 +993,9 @@ void WebSocketClient::Impl::retransmit_tick() {
   const auto now = std::chrono::steady_clock::now();
   if (connection_ && connection_->welcomed && !connection_->dead) {
     for (auto& pending : outstanding_) {
-      if (now - pending.sent >= options_.retransmit_after) transmit(connection_, pending);
+      // The wait doubles with each copy, up to 8 times retransmit_after: a slow link is not flooded.
+      const auto wait = options_.retransmit_after * (1u << std::min(pending.copies, 4u) >> 1);
+      if (now - pending.sent >= wait) transmit(connection_, pending);
       if (!connection_) break;
     }
   }

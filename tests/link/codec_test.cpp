@@ -114,6 +114,18 @@ TEST(Json, MissingFieldsTakeTheirDefaultsButIdsAreRequired) {
   EXPECT_EQ(no_version.error().message(), "hello.version: missing");
 }
 
+TEST(Json, NullParametersAndInputsAreEmpty) {
+  const Decoded d =
+      decode(R"({"type": "start", "id": 5, "behavior": "b", "parameters": null, "inputs": null})", Encoding::json);
+  ASSERT_TRUE(d.ok()) << d.error().message();
+  EXPECT_EQ(std::get<Start>(d.message()).parameters, Value::object());
+  EXPECT_EQ(std::get<Start>(d.message()).inputs, Value::object());
+  Start start{5, "b", "", {}, nullptr, nullptr, {}};
+  const Decoded m = decode(encode(start, Encoding::msgpack), Encoding::msgpack);
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  EXPECT_EQ(std::get<Start>(m.message()).inputs, Value::object());
+}
+
 TEST(Json, EnumerationsAreReadByNameOrNumber) {
   const Decoded by_name = decode(R"({"type": "autonomy", "id": 3, "level": "full"})", Encoding::json);
   ASSERT_TRUE(by_name.ok()) << by_name.error().message();

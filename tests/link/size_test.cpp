@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <set>
 
 #include "tandem/link/codec.hpp"
 
@@ -78,6 +79,65 @@ TEST(Bandwidth, EveryEventMessageHasAFixedWorstCase) {
   EXPECT_EQ(size_of(SetAutonomy{client_id, {Autonomy::high}}), 12u);
   EXPECT_EQ(size_of(Confirm{client_id, {"", ""}}), 13u) << "plus the path and outcome";
   EXPECT_EQ(size_of(Pause{client_id, {}}), 11u);
+}
+
+TEST(Bandwidth, TheTableOfTheProtocolDocument) {
+  // docs/protocol.md lists these fixed parts; texts, values and documents come on top.
+  const CommandId id = (CommandId{0x1fffff} << 32) | 0xffffffffu;  // as a client makes them: 9 bytes
+  const struct {
+    Message message;
+    std::size_t bytes;
+  } table[] = {
+      {Hello{protocol_version, "", "", Encoding::msgpack}, 6},
+      {Start{id, "", "", {}, Value::object(), Value::object(), {}}, 17},
+      {SetAutonomy{id, {Autonomy::full}}, 12},
+      {Confirm{id, {"", ""}}, 13},
+      {Force{id, {"", ""}}, 13},
+      {Lock{id, {""}}, 12},
+      {Unlock{id, {""}}, 12},
+      {Pause{id, {}}, 11},
+      {Resume{id, {}}, 11},
+      {Repeat{id, {""}}, 12},
+      {Preempt{id, {}}, 11},
+      {SetBreakpoint{id, {"", true}}, 13},
+      {AnswerInput{id, {"", nullptr}}, 13},
+      {Attach{id}, 11},
+      {Sync{id}, 11},
+      {StructureRequest{id}, 11},
+      {UserdataRequest{id, "", ""}, 13},
+      {Switch{id, kWorstId, Document{Value::object()}, ""}, 18},
+      {Welcome{protocol_version, Role::supervisor, "", 1}, 6},
+      {Refusal{RefusalCode::token, ""}, 4},
+      {Status{StatusKind::finished, kWorstId, "", "", 0}, 11},
+      {Heartbeat{kWorstId, kWorstId, Autonomy::full}, 13},
+      {Transition{kWorstId, 127}, 8},
+      {Entered{kWorstId}, 7},
+      {OutcomeRequest{kWorstId, 127, Autonomy::full}, 9},
+      {RequestWithdrawn{kWorstId}, 7},
+      {OutcomeHeld{kWorstId, 127}, 8},
+      {CommandFeedback{id, true, ""}, 13},
+      {LogLine{Severity::info, kWorstId, ""}, 9},
+      {InputRequest{kWorstId, nullptr}, 8},
+      {Structure{id, kWorstId, nullptr}, 17},
+      {UserdataValue{id, "", "", false, nullptr}, 15},
+      {Locked{kWorstId}, 7},
+      {Unlocked{kWorstId}, 7},
+      {Paused{}, 2},
+      {Resumed{}, 2},
+      {AutonomyChanged{Autonomy::full}, 3},
+      {Snapshot{id, kWorstId, "", "", Autonomy::full, false, {}, {}}, 22},
+  };
+  std::set<MessageType> covered;
+  for (const auto& row : table) {
+    EXPECT_EQ(size_of(row.message), row.bytes) << name_of(row.message);
+    covered.insert(type_of(row.message));
+  }
+  EXPECT_EQ(covered.size(), all_message_types().size()) << "every message type is in the table";
+  // What texts and lists add.
+  EXPECT_EQ(size_of(LogLine{Severity::info, kWorstId, std::string(31, 'x')}), 9u + 31u) << "up to 31 bytes: +length";
+  EXPECT_EQ(size_of(LogLine{Severity::info, kWorstId, std::string(32, 'x')}), 9u + 32u + 1u) << "up to 255: +1";
+  EXPECT_EQ(size_of(Snapshot{id, kWorstId, "", "", Autonomy::full, false, {kWorstId, kWorstId}, {}}), 22u + 10u)
+      << "5 bytes per state id";
 }
 
 TEST(Bandwidth, JsonIsReadableAndLarger) {

@@ -70,7 +70,8 @@ struct ClientOptions {
   std::chrono::milliseconds connect_timeout{5000};    ///< TCP and WebSocket upgrade
   std::chrono::milliseconds handshake_timeout{5000};  ///< from hello to welcome
   std::chrono::milliseconds idle_timeout{20000};      ///< as ServerOptions::idle_timeout
-  /// A command whose feedback has not come after this long is sent again.
+  /// A command whose feedback has not come after this long is sent again; the wait doubles with
+  /// each copy, up to 8 times this. After a reconnect, every command still waiting is sent at once.
   std::chrono::milliseconds retransmit_after{2000};
   std::chrono::milliseconds reconnect_min{100};  ///< the first delay; it doubles up to reconnect_max
   std::chrono::milliseconds reconnect_max{5000};
