@@ -12,6 +12,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -51,6 +52,22 @@ std::string join(const Range& names) {
   }
   return out;
 }
+
+/// What a value is, for messages: up to four pieces joined only when a message needs them, so that
+/// reading a correct document builds no message text at all.
+struct What {
+  What(const char* a) noexcept : parts{a, {}, {}, {}} {}         // NOLINT(google-explicit-constructor)
+  What(std::string_view a) noexcept : parts{a, {}, {}, {}} {}    // NOLINT(google-explicit-constructor)
+  What(const std::string& a) noexcept : parts{a, {}, {}, {}} {}  // NOLINT(google-explicit-constructor)
+  What(std::string_view a, std::string_view b, std::string_view c = {}, std::string_view d = {}) noexcept
+      : parts{a, b, c, d} {}
+  [[nodiscard]] std::string str() const {
+    std::string out;
+    for (auto p : parts) out += p;
+    return out;
+  }
+  std::array<std::string_view, 4> parts;
+};
 
 struct ParserDeleter {
   void operator()(fy_parser* p) const noexcept { fy_parser_destroy(p); }
@@ -307,9 +324,9 @@ class Reader {
   }
 
   /// True when the current event starts a node of type `want`; else reports and skips the node.
-  bool expect(fy_event_type want, std::string_view what) {
+  bool expect(fy_event_type want, const What& what) {
     if (type() == want) return true;
-    error("wrong-type", std::string(what) + " must be " + shape(want) + ", not " + shape(type()) + described(), here());
+    error("wrong-type", what.str() + " must be " + shape(want) + ", not " + shape(type()) + described(), here());
     skip();
     return false;
   }
@@ -323,13 +340,21 @@ class Reader {
   /// Reads a mapping: `on_key(key, where)` is called with the current event at the value's first
   /// event and must consume the value. Reports non-scalar and duplicate keys.
   template <typename F>
-  void mapping(std::string_view what, F&& on_key) {
+  void mapping(const What& what, F&& on_key) {
     if (!expect(FYET_MAPPING_START, what)) return;
-    std::vector<std::string> seen;
+    // The keys seen so far, in a list reused by every mapping at this depth.
+    if (seen_.size() <= depth_) seen_.resize(depth_ + 1);
+    ++depth_;
+    struct Leave {
+      std::size_t& depth;
+      ~Leave() { --depth; }
+    } leave{depth_};
+    std::vector<std::string>& seen = seen_[depth_ - 1];
+    seen.clear();
     while (next()) {
       if (type() == FYET_MAPPING_END) return;
       if (type() != FYET_SCALAR) {
-        error("wrong-type", "the keys of " + std::string(what) + " must be names, not " + shape(type()), here());
+        error("wrong-type", "the keys of " + what.str() + " must be names, not " + shape(type()), here());
         skip();
         if (!next()) return;
         skip();
@@ -339,7 +364,7 @@ class Reader {
       const Location where = here();
       if (param_tag_) error("yaml-unsupported", "!param applies to parameter values, not to keys", where);
       if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
-        error("duplicate-key", "'" + key + "' appears twice in " + std::string(what) + ": keep one", where);
+        error("duplicate-key", "'" + key + "' appears twice in " + what.str() + ": keep one", where);
         if (!next()) return;
         skip();
         continue;
@@ -351,7 +376,7 @@ class Reader {
   }
 
   template <typename F>
-  void sequence(std::string_view what, F&& on_item) {
+  void sequence(const What& what, F&& on_item) {
     if (!expect(FYET_SEQUENCE_START, what)) return;
     while (next()) {
       if (type() == FYET_SEQUENCE_END) return;
@@ -375,28 +400,27 @@ class Reader {
   }
 
   /// A scalar as text. Plain null (~, null, nothing) reads as "".
-  std::optional<std::string> string(std::string_view what) {
+  std::optional<std::string> string(const What& what) {
     if (!expect(FYET_SCALAR, what)) return std::nullopt;
     no_param_tag(what);
     if (plain() && resolve_plain(text()).is_null()) return std::string{};
     return std::string(text());
   }
 
-  void no_param_tag(std::string_view what) {
+  void no_param_tag(const What& what) {
     if (param_tag_) {
-      error("yaml-unsupported", "!param applies to parameter values of states, not to " + std::string(what), here());
+      error("yaml-unsupported", "!param applies to parameter values of states, not to " + what.str(), here());
     }
   }
 
-  std::optional<double> number(std::string_view what) {
+  std::optional<double> number(const What& what) {
     if (!expect(FYET_SCALAR, what)) return std::nullopt;
     no_param_tag(what);
     if (plain()) {
       const Value v = resolve_plain(text());
       if (v.is_number()) return v.get<double>();
     }
-    error("wrong-type", std::string(what) + " must be a number, not '" + std::string(text().substr(0, 40)) + "'",
-          here());
+    error("wrong-type", what.str() + " must be a number, not '" + std::string(text().substr(0, 40)) + "'", here());
     return std::nullopt;
   }
 
@@ -405,7 +429,7 @@ class Reader {
     std::vector<Name> out;
     sequence(what, [&] {
       const Location where = here();
-      if (auto s = string(std::string(what) + " items")) out.push_back({std::move(*s), where});
+      if (auto s = string({what, " items"})) out.push_back({std::move(*s), where});
     });
     return out;
   }
@@ -413,15 +437,15 @@ class Reader {
   std::vector<std::string> strings(std::string_view what) {
     std::vector<std::string> out;
     sequence(what, [&] {
-      if (auto s = string(std::string(what) + " items")) out.push_back(std::move(*s));
+      if (auto s = string({what, " items"})) out.push_back(std::move(*s));
     });
     return out;
   }
 
   /// Any YAML value, as the JSON value it denotes.
-  Value value(std::string_view what, int depth = 0) {
+  Value value(const What& what, int depth = 0) {
     if (depth > max_depth) {
-      error("wrong-type", std::string(what) + " is nested too deeply (more than 64 levels)", here());
+      error("wrong-type", what.str() + " is nested too deeply (more than 64 levels)", here());
       skip();
       return nullptr;
     }
@@ -441,14 +465,14 @@ class Reader {
     }
   }
 
-  std::optional<Position> position(std::string_view what) {
+  std::optional<Position> position(const What& what) {
     if (!expect(FYET_SEQUENCE_START, what)) return std::nullopt;
     const Location where = here();
     std::vector<double> xy;
     bool ok = true;
     while (next()) {
       if (type() == FYET_SEQUENCE_END) break;
-      if (auto d = number(std::string(what) + " coordinates")) {
+      if (auto d = number({what.parts[0], what.parts[1], what.parts[2], " coordinates"})) {
         xy.push_back(*d);
       } else {
         ok = false;
@@ -456,7 +480,7 @@ class Reader {
     }
     if (!ok) return std::nullopt;
     if (xy.size() != 2) {
-      error("wrong-type", std::string(what) + " must be two numbers [x, y], not " + std::to_string(xy.size()), where);
+      error("wrong-type", what.str() + " must be two numbers [x, y], not " + std::to_string(xy.size()), where);
       return std::nullopt;
     }
     return Position{xy[0], xy[1]};
@@ -606,7 +630,7 @@ class Reader {
   std::vector<UserdataEntry> userdata(std::string_view what) {
     std::vector<UserdataEntry> out;
     mapping(what, [&](const std::string& key, Location where) {
-      out.push_back({key, value("the default of '" + key + "'"), where});
+      out.push_back({key, value({"the default of '", key, "'"}), where});
     });
     return out;
   }
@@ -615,7 +639,7 @@ class Reader {
   std::vector<Item> string_map(std::string_view what, Make make) {
     std::vector<Item> out;
     mapping(what, [&](const std::string& key, Location where) {
-      if (auto s = string(std::string(what) + " of '" + key + "'")) out.push_back(make(key, std::move(*s), where));
+      if (auto s = string({what, " of '", key, "'"})) out.push_back(make(key, std::move(*s), where));
     });
     return out;
   }
@@ -632,7 +656,7 @@ class Reader {
           error("bad-value", "!param needs the name of a behavior parameter: !param NAME", here());
         }
       } else {
-        pv.literal = value("the value of parameter '" + key + "'");
+        pv.literal = value({"the value of parameter '", key, "'"});
       }
       out.push_back(std::move(pv));
     });
@@ -642,7 +666,7 @@ class Reader {
   std::vector<AutonomyGuard> autonomy() {
     std::vector<AutonomyGuard> out;
     mapping("autonomy", [&](const std::string& key, Location where) {
-      if (auto s = string("the autonomy level of '" + key + "'")) {
+      if (auto s = string({"the autonomy level of '", key, "'"})) {
         if (auto level = parse_autonomy(*s)) {
           out.push_back({key, *level, where});
         } else {
@@ -690,7 +714,7 @@ class Reader {
     mapping("layout", [&](const std::string& key, Location where) {
       if (key == "outcomes") {
         mapping("layout outcomes", [&](const std::string& outcome, Location) {
-          if (auto p = position("the position of outcome '" + outcome + "'")) l.outcomes.emplace_back(outcome, *p);
+          if (auto p = position({"the position of outcome '", outcome, "'"})) l.outcomes.emplace_back(outcome, *p);
         });
       } else if (key == "notes") {
         sequence("notes", [&] {
@@ -726,7 +750,8 @@ class Reader {
       return;
     }
     const bool root = place == for_root;
-    std::vector<std::pair<std::string_view, Location>> present;
+    std::array<std::pair<std::string_view, Location>, state_keys.size()> present_keys{};
+    std::size_t present_count = 0;
     int kinds = 0;
     bool has_container = false;
     mapping(root ? "the root container" : "a state", [&](const std::string& key, Location where) {
@@ -739,7 +764,7 @@ class Reader {
                      "states", "conditions", "layout"});
         return;
       }
-      present.emplace_back(it->name, where);
+      present_keys[present_count++] = {it->name, where};
       Container& c = s.container;
       if (key == "name") {
         if (auto v = string("the state name")) s.name = std::move(*v);
@@ -827,7 +852,8 @@ class Reader {
         kind_bit = s.container.kind == ContainerKind::concurrency ? for_concurrency : for_machine;
         break;
     }
-    for (const auto& [key, where] : present) {
+    for (std::size_t i = 0; i < present_count; ++i) {
+      const auto& [key, where] = present_keys[i];
       const auto it =
           std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
       const bool allowed = (it->applies & kind_bit) != 0 && (!root || (it->applies & for_root) != 0);
@@ -869,6 +895,8 @@ class Reader {
   Location here_{1, 1};
   bool fatal_ = false;
   bool param_tag_ = false;
+  std::deque<std::vector<std::string>> seen_;  // a deque: growing it keeps the outer lists in place
+  std::size_t depth_ = 0;
   int format_ = current_format;
   std::size_t first_diagnostic_ = 0;
   std::optional<Diagnostic> future_;

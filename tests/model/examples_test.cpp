@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "stand_ins.hpp"
 #include "tandem/model/build.hpp"
@@ -76,6 +78,31 @@ TEST(Examples, EachChecksCleanAndBuildsWithTheStandIns) {
     EXPECT_TRUE(ds.empty()) << dump(ds);
     EXPECT_NO_THROW((void)build_behavior(*doc, registry, set.resolver()));
   }
+}
+
+TEST(Examples, TheCompleteExampleOfTheFormatDocumentIsCorrect) {
+  std::ifstream in(fs::path(TANDEM_SOURCE_DIR) / "docs" / "behavior-format.md");
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string text = s.str();
+  const auto section = text.find("## A complete example");
+  ASSERT_NE(section, std::string::npos);
+  const auto start = text.find("```yaml\n", section);
+  ASSERT_NE(start, std::string::npos);
+  const auto end = text.find("```\n", start + 8);
+  const std::string yaml = text.substr(start + 8, end - start - 8);
+  const ParseResult r = parse_document(yaml, "behavior-format.md");
+  ASSERT_TRUE(r.ok()) << dump(r.diagnostics);
+  const BehaviorSet set = load_examples();
+  const auto ds = check(r.document, fixtures::generic_stand_ins(), set.resolver());
+  EXPECT_TRUE(ds.empty()) << dump(ds);
+  const ParseResult again = parse_document(write_document(r.document));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.document, r.document);
+  std::set<std::string> kinds, implementations;
+  collect(r.document.root, kinds, implementations);
+  EXPECT_EQ(kinds.size(), 4u) << "the complete example shows every container kind";
+  EXPECT_EQ(r.document.parameters.size(), 6u) << "and every parameter type";
 }
 
 #if TANDEM_HAVE_GENERIC_STATES
