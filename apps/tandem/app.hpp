@@ -32,5 +32,7 @@ void add_check(CLI::App& app, Shared& shared);
 void add_states(CLI::App& app, Shared& shared);
 void add_run(CLI::App& app, Shared& shared);
 void add_fmt(CLI::App& app, Shared& shared);
+void add_onboard(CLI::App& app, Shared& shared);
+void add_op(CLI::App& app, Shared& shared);
 
 }  // namespace tandem::app

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   tandem::app::add_states(app, shared);
   tandem::app::add_run(app, shared);
   tandem::app::add_fmt(app, shared);
+  tandem::app::add_onboard(app, shared);
+  tandem::app::add_op(app, shared);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,18 +18,6 @@ std::string_view to_string(Status status) noexcept {
   return "error";
 }
 
-std::uint32_t active_checksum(std::vector<StateId> ids) noexcept {
-  std::sort(ids.begin(), ids.end());
-  std::uint32_t h = 2166136261u;
-  for (const StateId id : ids) {
-    for (int shift = 0; shift < 32; shift += 8) {
-      h ^= (id >> shift) & 0xffu;
-      h *= 16777619u;
-    }
-  }
-  return h;
-}
-
 /// Forwards the events of whichever behavior runs to the executive's listeners.
 class Executive::Relay final : public Observer {
  public:
@@ -253,9 +241,7 @@ void Executive::beat() {
   Heartbeat h;
   h.behavior_id = id_;
   if (behavior_ && behavior_->running()) {
-    std::vector<StateId> ids;
-    for (const Node* n : behavior_->active_nodes()) ids.push_back(n->id());
-    h.active_checksum = active_checksum(std::move(ids));
+    for (const Node* n : behavior_->active_nodes()) h.active.push_back(n->id());
     h.autonomy = behavior_->autonomy();
     h.running = true;
   }

@@ -202,7 +202,7 @@ TEST_F(ExecutiveTest, SwitchWithoutLockIsRefusedAndBehaviorGoesOn) {
   EXPECT_EQ(out.statuses.back().behavior_id, 1u);
 }
 
-TEST_F(ExecutiveTest, HeartbeatOncePerSecondWithActiveChecksum) {
+TEST_F(ExecutiveTest, HeartbeatOncePerSecondWithActiveStates) {
   exec->start(version(0, 77), 1);
   spin_until([&] { return has(Status::running); });
   out.beats.clear();
@@ -213,7 +213,7 @@ TEST_F(ExecutiveTest, HeartbeatOncePerSecondWithActiveChecksum) {
   ASSERT_EQ(out.beats.size(), 3u);
   EXPECT_EQ(out.beats[0].behavior_id, 77u);
   EXPECT_TRUE(out.beats[0].running);
-  EXPECT_EQ(out.beats[0].active_checksum, active_checksum({state_id_of("/"), state_id_of("/work")}));
+  EXPECT_EQ(out.beats[0].active, (std::vector<StateId>{state_id_of("/"), state_id_of("/work")}));
 }
 
 TEST_F(ExecutiveTest, LinkLossDropsAutonomyWhenConfigured) {

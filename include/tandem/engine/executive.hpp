@@ -34,16 +34,14 @@ struct StatusReport {
   CommandId command = 0;          ///< the start or switch command this answers, if any
 };
 
-/// Sent once per heartbeat period: enough for a station to tell whether its mirror is in sync.
+/// Once per heartbeat period: enough for a station to tell whether its mirror is in sync (the
+/// link sends a checksum of `active`, never the list).
 struct Heartbeat {
   std::uint32_t behavior_id = 0;
-  std::uint32_t active_checksum = 0;  ///< checksum of the active state ids (active_checksum())
+  std::vector<StateId> active;  ///< every active node, outermost first
   Autonomy autonomy = Autonomy::off;
   bool running = false;
 };
-
-/// Order-independent checksum of a set of active state ids.
-[[nodiscard]] std::uint32_t active_checksum(std::vector<StateId> ids) noexcept;
 
 /// Receives everything the executive reports, on the tick thread; must not block.
 class Listener {

@@ -1,0 +1,383 @@
+#include "tandem/onboard/onboard.hpp"
+
+#include <iostream>
+
+#include "tandem/model/build.hpp"
+#include "tandem/model/check.hpp"
+#include "tandem/model/diagnostic.hpp"
+#include "tandem/model/json.hpp"
+
+namespace tandem::onboard {
+
+namespace {
+
+std::string first_errors(const std::vector<model::Diagnostic>& diagnostics, std::size_t max = 3) {
+  std::string out;
+  std::size_t n = 0;
+  for (const auto& d : diagnostics) {
+    if (d.severity != Severity::error) continue;
+    if (n++ == max) {
+      out += "; ...";
+      break;
+    }
+    out += (out.empty() ? "" : "; ") + model::format(d);
+  }
+  return out;
+}
+
+link::StatusKind kind_of(engine::Status s) noexcept {
+  switch (s) {
+    case engine::Status::ready: return link::StatusKind::ready;
+    case engine::Status::started: return link::StatusKind::started;
+    case engine::Status::running: return link::StatusKind::running;
+    case engine::Status::finished: return link::StatusKind::finished;
+    case engine::Status::failed: return link::StatusKind::failed;
+    case engine::Status::switching: return link::StatusKind::switching;
+    case engine::Status::switched: return link::StatusKind::switched;
+    case engine::Status::error: return link::StatusKind::error;
+  }
+  return link::StatusKind::error;
+}
+
+std::vector<std::pair<std::string, Value>> pairs_of(const Value& object) {
+  std::vector<std::pair<std::string, Value>> out;
+  if (object.is_object()) {
+    for (const auto& [k, v] : object.items()) out.emplace_back(k, v);
+  }
+  return out;
+}
+
+}  // namespace
+
+/// Everything the executive reports, turned into link messages (on the tick thread).
+class Onboard::Relay final : public engine::Listener {
+ public:
+  explicit Relay(Onboard& o) : o_(o) {}
+
+  void on_event(const Event& e) override {
+    switch (e.kind) {
+      // The status reports below say these with the command that caused them.
+      case EventKind::behavior_started:
+      case EventKind::behavior_finished:
+      case EventKind::behavior_failed:
+      case EventKind::behavior_preempted: return;
+      default: break;
+    }
+    auto message = link::message_of(e);
+    if (!message || !o_.server_) return;
+    if (e.kind == EventKind::feedback) {
+      if (e.command == 0) return;  // the executive's own commands (link-loss policy)
+      std::optional<SessionId> to;
+      {
+        const std::lock_guard lock(o_.mutex_);
+        if (auto it = o_.senders_.find(e.command); it != o_.senders_.end()) {
+          to = it->second;
+          o_.senders_.erase(it);
+        }
+      }
+      if (to) return o_.server_->send(*to, std::move(*message));
+    }
+    o_.server_->broadcast(std::move(*message));
+  }
+
+  void on_status(const engine::StatusReport& r) override {
+    std::optional<SessionId> sender;
+    {
+      const std::lock_guard lock(o_.mutex_);
+      if (r.command != 0) {
+        if (auto it = o_.pending_.find(r.command); it != o_.pending_.end()) {
+          if (r.status == engine::Status::started || r.status == engine::Status::switched) {
+            o_.running_ = it->second;
+            o_.library_.add(it->second.document);  // a later start of the same version costs nothing
+            o_.hashes_.emplace(it->second.document->name, it->second.hash);
+          }
+          if (r.status != engine::Status::switching) o_.pending_.erase(it);
+        }
+        if (r.status != engine::Status::switching) {
+          if (auto it = o_.senders_.find(r.command); it != o_.senders_.end()) {
+            sender = it->second;
+            o_.senders_.erase(it);
+          }
+        }
+      }
+    }
+    if (!o_.server_) return;
+    o_.server_->broadcast(link::Status{kind_of(r.status), r.behavior_id, r.behavior, r.detail, r.command});
+    if (sender) {
+      const bool ok = r.status == engine::Status::started || r.status == engine::Status::switched;
+      o_.server_->send(*sender, link::CommandFeedback{r.command, ok, ok ? std::string() : r.detail});
+    }
+    if (r.status == engine::Status::error || r.status == engine::Status::failed) o_.log(Severity::warning, r.detail);
+  }
+
+  void on_heartbeat(const engine::Heartbeat& h) override {
+    if (!o_.server_) return;
+    o_.server_->broadcast(link::Heartbeat{h.running ? h.behavior_id : 0, link::checksum_of(h.active), h.autonomy});
+  }
+
+ private:
+  Onboard& o_;
+};
+
+Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Options options)
+    : options_(std::move(options)),
+      registry_(std::move(registry)),
+      executive_(clock, options_.engine),
+      relay_(std::make_unique<Relay>(*this)) {
+  for (const auto& dir : options_.library) {
+    for (const auto& d : library_.load_directory(dir)) log(d.severity, model::format(d));
+  }
+  for (const auto& name : library_.names()) hashes_[name] = model::document_hash(*library_.find(name));
+  executive_.add_listener(*relay_);
+  link::ServerCallbacks callbacks;
+  // The server logs sessions opening and closing itself (on_log).
+  callbacks.on_open = [this](const link::SessionInfo&) { executive_.heard_operator(); };
+  callbacks.on_message = [this](const link::SessionInfo& s, link::Message m) { on_message(s, std::move(m)); };
+  callbacks.on_log = [this](Severity severity, const std::string& text) { log(severity, text); };
+  server_ = std::make_unique<link::WebSocketServer>(options_.server, std::move(callbacks));
+}
+
+Onboard::~Onboard() {
+  executive_.stop();
+  if (server_) server_->stop();
+}
+
+std::uint16_t Onboard::port() const noexcept {
+  return server_->port();
+}
+
+std::vector<std::pair<std::string, std::string>> Onboard::library() const {
+  const std::lock_guard lock(mutex_);
+  return {hashes_.begin(), hashes_.end()};
+}
+
+void Onboard::run() {
+  executive_.run();
+}
+void Onboard::run_in_thread() {
+  executive_.run_in_thread();
+}
+void Onboard::stop() {
+  executive_.stop();
+}
+
+void Onboard::log(Severity severity, const std::string& message) const {
+  if (options_.log) return options_.log(severity, message);
+  std::cerr << "[" << to_string(severity) << "] " << message << "\n";
+}
+
+void Onboard::refuse(const link::SessionInfo& session, CommandId command, std::string reason) {
+  server_->send(session.id, link::CommandFeedback{command, false, std::move(reason)});
+}
+
+void Onboard::accept(SessionId session, CommandId command) {
+  server_->send(session, link::CommandFeedback{command, true, {}});
+}
+
+void Onboard::on_message(const link::SessionInfo& session, link::Message message) {
+  executive_.heard_operator();
+  const auto id = link::command_id_of(message).value_or(0);
+  if (auto command = link::command_of(message)) {
+    {
+      const std::lock_guard lock(mutex_);
+      senders_[id] = session.id;
+    }
+    return executive_.submit(std::move(*command));
+  }
+  std::visit(
+      [&](const auto& m) {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, link::Start>) {
+          on_start(session, m);
+        } else if constexpr (std::is_same_v<M, link::Switch>) {
+          on_switch(session, m);
+        } else if constexpr (std::is_same_v<M, link::Attach> || std::is_same_v<M, link::Sync>) {
+          std::string hash;
+          {
+            const std::lock_guard lock(mutex_);
+            if (running_) hash = running_->hash;
+          }
+          executive_.post([this, s = session.id, id, hash](const Behavior* b) {
+            link::Snapshot snap;
+            snap.command = id;
+            std::vector<link::Message> extra;
+            if (b && b->running()) {
+              const std::lock_guard lock(mutex_);
+              snap.behavior = running_ ? running_->id : 0;
+              snap.name = b->name();
+              snap.hash = hash;
+              snap.autonomy = b->autonomy();
+              snap.paused = b->paused();
+              for (const Node* n : b->active_nodes()) {
+                snap.active.push_back(n->id());
+                if (n->locked()) snap.locked.push_back(n->id());
+                if (n->requested()) {
+                  const auto o = n->requested().index();
+                  extra.emplace_back(link::OutcomeRequest{n->id(), static_cast<std::uint16_t>(o),
+                                                          n->required_autonomy(o).value_or(Autonomy::off)});
+                }
+                if (n->held()) {
+                  extra.emplace_back(link::OutcomeHeld{n->id(), static_cast<std::uint16_t>(n->held().index())});
+                }
+              }
+            }
+            server_->send(s, std::move(snap));
+            for (auto& x : extra) server_->send(s, std::move(x));
+            accept(s, id);
+          });
+        } else if constexpr (std::is_same_v<M, link::StructureRequest>) {
+          const std::lock_guard lock(mutex_);
+          if (!running_) return refuse(session, id, "no behavior has run yet: there is no structure to send");
+          server_->send(session.id, link::Structure{id, running_->id, model::to_json(*running_->document)});
+          accept(session.id, id);
+        } else if constexpr (std::is_same_v<M, link::UserdataRequest>) {
+          executive_.post([this, s = session.id, request = m](const Behavior* b) {
+            if (!b || !b->running()) {
+              return server_->send(s, link::CommandFeedback{request.id, false, "no behavior is running"});
+            }
+            std::string path = request.path;
+            if (path.empty()) {
+              const auto states = b->active_states();
+              if (states.size() != 1) {
+                return server_->send(
+                    s, link::CommandFeedback{request.id, false, "several states are active: name the one to read"});
+              }
+              path = states.front()->path();
+            }
+            try {
+              const Value* v = b->userdata_of(path, request.key);
+              server_->send(s, link::UserdataValue{request.id, path, request.key, v != nullptr, v ? *v : Value()});
+              accept(s, request.id);
+            } catch (const std::exception& e) {
+              server_->send(s, link::CommandFeedback{request.id, false, e.what()});
+            }
+          });
+        } else {
+          refuse(session, id, "the robot does not take '" + std::string(link::name_of(message)) + "' messages");
+        }
+      },
+      message);
+}
+
+engine::Preparation Onboard::prepare(Version version, const BehaviorOptions& options, bool for_switch) const {
+  model::BehaviorSet behaviors;
+  {
+    const std::lock_guard lock(mutex_);
+    behaviors = library_;
+  }
+  return [version = std::move(version), behaviors = std::move(behaviors), registry = registry_, options, for_switch]() {
+    // On the worker thread: check and build while the running behavior keeps ticking.
+    const auto diagnostics = model::check(*version.document, *registry, behaviors.resolver(), {.warnings = false});
+    if (model::has_errors(diagnostics)) {
+      throw LogicError(std::string(for_switch ? "" : "'" + version.document->name + "' ") +
+                       "fails the consistency check: " + first_errors(diagnostics));
+    }
+    model::BuildOptions build{
+        .parameters = version.parameters, .inputs = options.inputs, .autonomy = options.autonomy, .breakpoints = {}};
+    return engine::Prepared{model::build_behavior(*version.document, *registry, behaviors.resolver(), std::move(build)),
+                            version.document->name, version.id};
+  };
+}
+
+void Onboard::on_start(const link::SessionInfo& session, const link::Start& start) {
+  Value json;
+  std::string own_hash;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto base = library_.find(start.behavior);
+    if (base) {
+      json = model::to_json(*base);
+      own_hash = hashes_[start.behavior];
+    }
+    if (std::holds_alternative<std::monostate>(start.revision) || std::holds_alternative<link::Patch>(start.revision)) {
+      if (!base) {
+        return refuse(session, start.id,
+                      "the robot has no behavior '" + start.behavior + "' in its library: send the whole document");
+      }
+    }
+  }
+  if (const auto* patch = std::get_if<link::Patch>(&start.revision)) {
+    try {
+      json = json.patch(patch->operations);
+    } catch (const std::exception& e) {
+      return refuse(session, start.id,
+                    "the patch does not apply to the robot's version " + own_hash + " of '" + start.behavior +
+                        "': " + e.what() + "; send the whole document");
+    }
+  } else if (const auto* whole = std::get_if<link::Document>(&start.revision)) {
+    json = whole->content;
+  }
+  model::ParseResult parsed = model::document_from_json(json, "start of '" + start.behavior + "'");
+  if (!parsed.ok()) return refuse(session, start.id, "the document is not valid: " + first_errors(parsed.diagnostics));
+  Version v;
+  v.hash = model::document_hash(parsed.document);
+  if (!start.hash.empty() && v.hash != start.hash) {
+    return refuse(session, start.id,
+                  "version mismatch: the document the robot has (or built from the patch) is " + v.hash + ", not " +
+                      start.hash + "; send a patch against " + own_hash + " or the whole document");
+  }
+  v.id = model::behavior_id_of(v.hash);
+  try {
+    v.parameters = model::resolve_behavior_parameters(parsed.document, pairs_of(start.parameters));
+  } catch (const std::exception& e) {
+    return refuse(session, start.id, e.what());
+  }
+  v.document = std::make_shared<const model::Document>(std::move(parsed.document));
+  BehaviorOptions options;
+  options.inputs = pairs_of(start.inputs);
+  options.autonomy = start.autonomy.value_or(Autonomy::high);
+  auto preparation = prepare(v, options, false);
+  {
+    const std::lock_guard lock(mutex_);
+    pending_[start.id] = std::move(v);
+    senders_[start.id] = session.id;
+  }
+  executive_.start(std::move(preparation), start.id, start.autonomy);
+}
+
+void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& request) {
+  Version running;
+  {
+    const std::lock_guard lock(mutex_);
+    if (!running_) return refuse(session, request.id, "switch refused: no behavior runs");
+    running = *running_;
+  }
+  if (request.base != 0 && request.base != running.id) {
+    return refuse(session, request.id,
+                  "switch refused: the new version was made against behavior " + std::to_string(request.base) +
+                      ", but " + std::to_string(running.id) + " runs; attach and edit the running version");
+  }
+  Value json;
+  if (const auto* patch = std::get_if<link::Patch>(&request.revision)) {
+    try {
+      json = model::to_json(*running.document).patch(patch->operations);
+    } catch (const std::exception& e) {
+      return refuse(session, request.id, std::string("switch refused: the patch does not apply: ") + e.what());
+    }
+  } else {
+    json = std::get<link::Document>(request.revision).content;
+  }
+  model::ParseResult parsed = model::document_from_json(json, "switch of '" + running.document->name + "'");
+  if (!parsed.ok()) {
+    return refuse(session, request.id,
+                  "switch refused: the new version is not valid: " + first_errors(parsed.diagnostics));
+  }
+  Version next;
+  next.hash = model::document_hash(parsed.document);
+  if (!request.hash.empty() && next.hash != request.hash) {
+    return refuse(session, request.id,
+                  "switch refused: the robot built version " + next.hash + " from the patch, not " + request.hash);
+  }
+  next.id = model::behavior_id_of(next.hash);
+  next.parameters = running.parameters;
+  next.document = std::make_shared<const model::Document>(std::move(parsed.document));
+  auto preparation = prepare(next, {}, true);
+  {
+    const std::lock_guard lock(mutex_);
+    pending_[request.id] = std::move(next);
+    senders_[request.id] = session.id;
+  }
+  executive_.switch_to(std::move(preparation), request.id);
+}
+
+}  // namespace tandem::onboard
