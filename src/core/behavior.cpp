@@ -6,6 +6,9 @@ namespace tandem {
 
 namespace {
 
+/// What a failure says when a state threw something that carries no message.
+constexpr std::string_view not_std_exception = "threw something that is not a std::exception";
+
 std::string child_path(const std::string& parent, const std::string& name) {
   return parent == "/" ? "/" + name : parent + "/" + name;
 }
@@ -125,6 +128,10 @@ void Behavior::start(Time now) {
     const std::string path = err && !err->path().empty() ? err->path() : (current_ ? current_->path() : "/");
     fail(path, err && !err->path().empty() ? e.what() : path + ": on_start failed: " + e.what());
     return;
+  } catch (...) {
+    const std::string path = current_ ? current_->path() : "/";
+    fail(path, path + ": on_start failed: " + std::string(not_std_exception));
+    return;
   }
   Event e;
   e.kind = EventKind::behavior_started;
@@ -134,14 +141,32 @@ void Behavior::start(Time now) {
   root_->activate(now);
 }
 
-void Behavior::submit(Command command) { commands_.push_back(std::move(command)); }
+void Behavior::submit(Command command) {
+  commands_.push_back(std::move(command));
+  if (status_ != BehaviorStatus::idle && status_ != BehaviorStatus::running) refuse_pending();
+}
+
+void Behavior::refuse_pending() {
+  if (commands_.empty()) return;
+  std::vector<Command> pending;
+  pending.swap(commands_);
+  const std::string why = "the behavior has ended (" + std::string(to_string(status_)) + ")";
+  for (const Command& c : pending) feedback(c, false, why);
+}
 
 BehaviorStatus Behavior::tick(Time now) {
   now_ = now;
-  if (status_ != BehaviorStatus::running) return status_;
-  // Commands apply at the tick boundary, in the order they arrived.
-  for (std::size_t i = 0; i < commands_.size(); ++i) apply(commands_[i]);
-  commands_.clear();
+  if (status_ != BehaviorStatus::running) {
+    refuse_pending();
+    return status_;
+  }
+  // Commands apply at the tick boundary, in the order they arrived. One that an observer submits
+  // meanwhile waits for the next tick (and cannot invalidate the one being applied).
+  if (!commands_.empty()) {
+    std::vector<Command> pending;
+    pending.swap(commands_);
+    for (const Command& c : pending) apply(c);
+  }
   TickContext tc{*this, now, preempting_};
   try {
     const Outcome o = root_->tick(tc);
@@ -164,7 +189,12 @@ BehaviorStatus Behavior::tick(Time now) {
       const std::string path = current_ ? current_->path() : "/";
       fail(path, path + ": " + e.what());
     }
+  } catch (...) {
+    const std::string path = current_ ? current_->path() : "/";
+    fail(path, path + ": " + std::string(not_std_exception));
   }
+  // Commands an observer submitted during the last tick get their answer too.
+  if (status_ != BehaviorStatus::running) refuse_pending();
   return status_;
 }
 

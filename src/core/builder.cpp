@@ -18,6 +18,29 @@ std::string list(const std::vector<std::string>& names) {
   return out.empty() ? "none" : out;
 }
 
+/// A container's own declaration, checked like a state implementation's: identifiers, no
+/// duplicates, not the reserved outcome.
+void check_interface(const std::string& kind, const ContainerInterface& interface) {
+  const auto names = [&](const std::string& what, const std::vector<std::string>& declared) {
+    std::unordered_set<std::string_view> seen;
+    for (const auto& n : declared) {
+      if (!is_identifier(n)) {
+        throw LogicError("a " + kind + " declares the " + what + " '" + n +
+                         "', which is not an identifier: use letters, digits and '_', not starting with a digit");
+      }
+      if (!seen.insert(n).second) {
+        throw LogicError("a " + kind + " declares the " + what + " '" + n + "' twice: give each one a distinct name");
+      }
+    }
+  };
+  names("outcome", interface.outcomes);
+  if (contains(interface.outcomes, preempted_outcome)) {
+    throw LogicError("a " + kind + " declares the outcome 'preempted', which is reserved for preemption: rename it");
+  }
+  names("input key", interface.input_keys);
+  names("output key", interface.output_keys);
+}
+
 }  // namespace
 
 template <typename Self>
@@ -44,6 +67,7 @@ template <typename Self>
 std::vector<std::unique_ptr<Node>> ContainerBuilder<Self>::take_children(const std::string& kind) {
   if (children_.empty()) throw LogicError("a " + kind + " needs at least one state");
   if (interface_.outcomes.empty()) throw LogicError("a " + kind + " needs at least one outcome");
+  check_interface(kind, interface_);
   std::unordered_set<std::string> names;
   std::vector<std::unique_ptr<Node>> nodes;
   for (auto& [node, options] : children_) {

@@ -35,6 +35,8 @@ void Leaf::stop(Behavior& behavior) {
     state_->on_stop(ctx);
   } catch (const std::exception& e) {
     behavior.log(Severity::error, path(), std::string("on_stop failed: ") + e.what());
+  } catch (...) {
+    behavior.log(Severity::error, path(), "on_stop failed: threw something that is not a std::exception");
   }
 }
 

@@ -78,7 +78,7 @@ bool Node::gate_blocks(const TickContext& tc, Outcome outcome) const noexcept {
 Outcome Node::tick(TickContext& tc) {
   woken_ = Time::max();
   if (suspensions_ > 0 && !tc.preempt) return Outcome::none();
-  if (entering_) {
+  if (entering_ && suspensions_ == 0) {  // a paused state is not entered, not even to be preempted
     entering_ = false;
     enter(tc);
   }
@@ -89,8 +89,15 @@ Outcome Node::tick(TickContext& tc) {
 
   Outcome raw;
   bool forced = false;
-  if (held_) {
-    if (locked_) return Outcome::none();
+  if (held_ && locked_) {
+    // The held outcome waits for unlock; a repeat still applies below. An outcome forced now
+    // replaces it: the operator's latest choice, held by the lock like any other.
+    if (forced_) {
+      held_ = std::exchange(forced_, Outcome::none());
+      held_forced_ = true;
+      emit(tc, EventKind::outcome_held, held_);
+    }
+  } else if (held_) {
     raw = std::exchange(held_, Outcome::none());  // released by unlock: the gate applies as usual
     forced = held_forced_;
   } else if (forced_) {
@@ -115,6 +122,8 @@ Outcome Node::tick(TickContext& tc) {
         emit(tc, EventKind::outcome_requested, raw);
       }
     } else {
+      // A request that is not the outcome taken ends here: say so, it was not confirmed.
+      if (requested_ && requested_ != raw) emit(tc, EventKind::request_withdrawn);
       requested_ = Outcome::none();
       repeat_ = false;  // an outcome taken in the same tick wins over a repeat
       exit_with(tc, raw);

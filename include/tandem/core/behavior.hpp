@@ -44,7 +44,8 @@ public:
 
   /// Calls on_start of every state and activates the root. A throwing on_start fails the behavior.
   void start(Time now);
-  /// Queues an operator command; it is applied at the start of the next tick.
+  /// Queues an operator command; it is applied at the start of the next tick. A command given to a
+  /// behavior that has ended is refused at once (its feedback says so).
   void submit(Command command);
   /// Applies queued commands, then ticks the active states that are due.
   BehaviorStatus tick(Time now);
@@ -95,6 +96,8 @@ private:
   void index(Node& node, Container* parent, std::string path);
   void apply(const Command& command);
   void feedback(const Command& command, bool accepted, std::string_view message);
+  /// Refuses every queued command: the behavior has ended, so none of them can apply.
+  void refuse_pending();
   void fail(std::string path, std::string message);
   void finish(Outcome outcome);
   [[nodiscard]] Node* target_of(const std::string& path, std::string& error, bool require_active) const;
