@@ -135,21 +135,24 @@ struct LuaSandbox {
 
 namespace {
 
+// The Lua allocator interface is malloc-style by definition.
+// NOLINTBEGIN(cppcoreguidelines-no-malloc,cppcoreguidelines-owning-memory)
 void* sandbox_alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) noexcept {
   auto& s = *static_cast<detail::LuaSandbox*>(ud);
   const std::size_t old = ptr ? osize : 0;  // without ptr, osize says what kind of object is made
   if (nsize == 0) {
-    std::free(ptr);  // NOLINT(cppcoreguidelines-no-malloc): the Lua allocator interface
+    std::free(ptr);
     s.used -= old;
     return nullptr;
   }
   const std::size_t others = s.used - old;
   if (nsize > old && (others > s.memory_limit || nsize > s.memory_limit - others)) return nullptr;
-  void* p = std::realloc(ptr, nsize);  // NOLINT(cppcoreguidelines-no-malloc): the Lua allocator interface
+  void* p = std::realloc(ptr, nsize);
   if (!p) return nullptr;
   s.used = others + nsize;
   return p;
 }
+// NOLINTEND(cppcoreguidelines-no-malloc,cppcoreguidelines-owning-memory)
 
 void count_hook(lua_State* L, lua_Debug* /*ar*/) {
   auto& s = detail::LuaSandbox::of(L);

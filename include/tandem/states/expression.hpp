@@ -36,7 +36,7 @@ struct SandboxLimits {
   /// Lua VM instructions one evaluation may run (counted in steps of 1000).
   std::uint64_t instructions = 1'000'000;
   /// Bytes the sandbox may hold at once, its own standard library (~25 KiB) included.
-  std::size_t memory = 4 * 1024 * 1024;
+  std::size_t memory = std::size_t{4} * 1024 * 1024;
 };
 
 class Expression {
