@@ -249,3 +249,23 @@ TEST(Autonomy, AConcurrencyOutcomeWaitsAtItsGateWhileTheOtherChildKeepsRunning) 
   EXPECT_EQ(count(*h.log, "execute S"), 3u);  // the confirmed outcome is taken without ticking the children
   EXPECT_EQ(since(*h.log, h.log->size() - 3), (CallLog{"on_exit S", "on_stop F", "on_stop S"}));
 }
+
+TEST(Autonomy, RaisingTheLevelLetsAWaitingContainerOutcomePass) {
+  Harness h;
+  auto inner = StateMachineBuilder()
+                   .outcomes({"out"})
+                   .add("x", h.scripted("X", {"done"}, {"done"}), {}, {.transitions = {{"done", "out"}}})
+                   .build();
+  h.start(
+      StateMachineBuilder()
+          .outcomes({"finished"})
+          .add("sub", std::move(inner), {.transitions = {{"out", "finished"}}, .autonomy = {{"out", Autonomy::low}}})
+          .build(),
+      {.autonomy = Autonomy::low});
+  h.ticks(2);
+  ASSERT_EQ(h.node("/sub").requested(), Outcome(0));
+  h.send(command::SetAutonomy{Autonomy::high});
+  EXPECT_EQ(h.tick(), BehaviorStatus::finished);
+  EXPECT_EQ(h.rec.lines_of(requests), (std::vector<std::string>{"exited /sub/x done", "requested /sub out",
+                                                                "exited /sub out", "exited / finished"}));
+}

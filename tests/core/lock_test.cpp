@@ -331,3 +331,25 @@ TEST(Lock, ALockedChildOfAConcurrencyHoldsWhileItsSiblingsRun) {
   h.send(command::Unlock{""});
   EXPECT_EQ(h.tick(), BehaviorStatus::finished);
 }
+
+TEST(Lock, UnlockingAContainerWhoseOutcomeIsGuardedTurnsItIntoARequest) {
+  Harness h;
+  auto sub = StateMachineBuilder()
+                 .outcomes({"out"})
+                 .add("x", h.scripted("X", {"done"}, {"", "done"}), {}, {.transitions = {{"done", "out"}}})
+                 .build();
+  h.start(StateMachineBuilder()
+              .outcomes({"finished"})
+              .add("sub", std::move(sub), {.transitions = {{"out", "finished"}}, .autonomy = {{"out", Autonomy::full}}})
+              .build());
+  h.tick();
+  h.send(command::Lock{"/sub"});
+  h.ticks(2);
+  const std::size_t m = h.rec.mark();
+  h.send(command::Unlock{"/sub"});
+  h.ticks(2);
+  EXPECT_EQ(h.rec.lines(m), (Lines{"unlocked /sub", "feedback unlock #2 accepted", "requested /sub out"}));
+  h.send(command::Confirm{});
+  EXPECT_EQ(h.tick(), BehaviorStatus::finished);
+  EXPECT_EQ(count(*h.log, "execute X"), 2u);
+}

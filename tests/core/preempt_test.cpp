@@ -175,3 +175,27 @@ TEST(Preempt, PreemptedIsReservedAndCannotBeForced) {
   EXPECT_EQ(h.feedback(id), "refused: '/a' has no outcome 'preempted' (its outcomes: done)");
   EXPECT_TRUE(h.behavior->running());
 }
+
+TEST(Preempt, EveryLevelReturnsTheReservedOutcomeAndNoTransitionIsFollowed) {
+  Harness h;
+  auto sub = StateMachineBuilder()
+                 .outcomes({"out"})
+                 .add("x", h.scripted("X", {"done"}, {""}), {}, {.transitions = {{"done", "out"}}})
+                 .build();
+  h.start(StateMachineBuilder()
+              .outcomes({"finished"})
+              .add("sub", std::move(sub), {.transitions = {{"out", "finished"}}})
+              .build());
+  h.tick();
+  TickContext tc{*h.behavior, h.clock.now(), true};
+  const Outcome inner = h.node("/sub").tick(tc);
+  EXPECT_TRUE(inner.is_preempted());
+  EXPECT_EQ(inner.wire_index(), -1);
+  const Outcome top = h.behavior->root().tick(tc);
+  EXPECT_TRUE(top.is_preempted());
+  // nothing was exited and no transition was followed: the path is still where it was
+  EXPECT_EQ(static_cast<StateMachine&>(h.behavior->root()).active_child(), &h.node("/sub"));
+  EXPECT_TRUE(h.node("/sub/x").active());
+  EXPECT_EQ(count(*h.log, "on_exit X"), 0u);
+  EXPECT_TRUE(h.rec.of(EventKind::exited).empty());
+}
