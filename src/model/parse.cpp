@@ -43,6 +43,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+/// At most `n` bytes of `text`, not cutting a UTF-8 character in two.
+std::string clip(std::string_view text, std::size_t n) {
+  if (text.size() <= n) return std::string(text);
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  return std::string(text.substr(0, n)) + "...";
+}
+
 template <typename Range>
 std::string join(const Range& names) {
   std::string out;
@@ -333,8 +340,7 @@ class Reader {
 
   [[nodiscard]] std::string described() const {
     if (type() != FYET_SCALAR) return "";
-    std::string t(text().substr(0, 40));
-    return " ('" + t + "')";
+    return " ('" + clip(text(), 40) + "')";
   }
 
   /// Reads a mapping: `on_key(key, where)` is called with the current event at the value's first
@@ -420,7 +426,7 @@ class Reader {
       const Value v = resolve_plain(text());
       if (v.is_number()) return v.get<double>();
     }
-    error("wrong-type", what.str() + " must be a number, not '" + std::string(text().substr(0, 40)) + "'", here());
+    error("wrong-type", what.str() + " must be a number, not '" + clip(text(), 40) + "'", here());
     return std::nullopt;
   }
 

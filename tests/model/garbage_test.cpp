@@ -30,8 +30,10 @@ std::vector<std::string> example_texts() {
   return out;
 }
 
-/// Every diagnostic names a place when the text was not empty, and says something.
+/// Every diagnostic names a place when the text was not empty, says something, and is valid
+/// UTF-8 (dumping it as JSON would throw otherwise).
 void expect_sane(const ParseResult& r, const std::string& text) {
+  EXPECT_NO_THROW((void)to_json(r.diagnostics).dump());
   for (const auto& d : r.diagnostics) {
     EXPECT_FALSE(d.message.empty());
     EXPECT_FALSE(d.code.empty());
@@ -161,6 +163,16 @@ TEST(Garbage, AbsurdNestingIsRefusedWithoutOverflowingTheStack) {
   }
   const ParseResult r = parse_document(deep_states);
   EXPECT_FALSE(r.ok());
+}
+
+TEST(Garbage, LongTextInMessagesIsClippedOnACharacterBoundary) {
+  const std::string text =
+      "format: 1\nroot:\n  container: state_machine\n  states:\n    - name: a\n"
+      "      implementation: X\n      rate: " +
+      std::string(39, 'x') + "\xc3\xa9\xc3\xa9\n";
+  const ParseResult r = parse_document(text);
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  EXPECT_NO_THROW((void)to_json(r.diagnostics).dump());
 }
 
 TEST(Garbage, NulBytesAndControlCharacters) {
