@@ -18,57 +18,28 @@ namespace {
 template <class T>
 struct Schema;
 
-#define TANDEM_LINK_FIELDS(Type) \
-  template <>                    \
-  struct Schema<Type> {          \
-    template <class M, class F>  \
-    static void fields([[maybe_unused]] M& m, [[maybe_unused]] F& f)
-#define TANDEM_LINK_END \
-  }                     \
-  ;
+// One line per message: TANDEM_LINK_SCHEMA(Type, f("name", m.member); ...)
+#define TANDEM_LINK_SCHEMA(Type, ...)                                  \
+  template <>                                                          \
+  struct Schema<Type> {                                                \
+    template <class M, class F>                                        \
+    static void fields([[maybe_unused]] M& m, [[maybe_unused]] F& f) { \
+      __VA_ARGS__                                                      \
+    }                                                                  \
+  };
 
-TANDEM_LINK_FIELDS(command::SetAutonomy) {
-  f("level", m.level);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Confirm) {
-  f("path", m.path);
-  f("outcome", m.outcome);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Force) {
-  f("outcome", m.outcome);
-  f("path", m.path);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Lock) {
-  f("path", m.path);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Unlock) {
-  f("path", m.path);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Pause) {}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Resume) {}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Repeat) {
-  f("path", m.path);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::Preempt) {}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::SetBreakpoint) {
-  f("path", m.path);
-  f("enabled", m.enabled);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(command::AnswerInput) {
-  f("path", m.path);
-  f("value", m.value);
-}
-TANDEM_LINK_END
+// clang-format off
+TANDEM_LINK_SCHEMA(command::SetAutonomy, f("level", m.level);)
+TANDEM_LINK_SCHEMA(command::Confirm, f("path", m.path); f("outcome", m.outcome);)
+TANDEM_LINK_SCHEMA(command::Force, f("outcome", m.outcome); f("path", m.path);)
+TANDEM_LINK_SCHEMA(command::Lock, f("path", m.path);)
+TANDEM_LINK_SCHEMA(command::Unlock, f("path", m.path);)
+TANDEM_LINK_SCHEMA(command::Pause)
+TANDEM_LINK_SCHEMA(command::Resume)
+TANDEM_LINK_SCHEMA(command::Repeat, f("path", m.path);)
+TANDEM_LINK_SCHEMA(command::Preempt)
+TANDEM_LINK_SCHEMA(command::SetBreakpoint, f("path", m.path); f("enabled", m.enabled);)
+TANDEM_LINK_SCHEMA(command::AnswerInput, f("path", m.path); f("value", m.value);)
 
 template <class A>
 struct Schema<CommandMessage<A>> {
@@ -79,159 +50,44 @@ struct Schema<CommandMessage<A>> {
   }
 };
 
-TANDEM_LINK_FIELDS(Hello) {
-  f("version", m.version);
-  f("token", m.token);
-  f("client", m.client);
-  f("encoding", m.encoding);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Start) {
-  f("id", m.id);
-  f("behavior", m.behavior);
-  f("hash", m.hash);
-  f("revision", m.revision);
-  f("parameters", m.parameters);
-  f("inputs", m.inputs);
-  f("autonomy", m.autonomy);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Attach) {
-  f("id", m.id);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Sync) {
-  f("id", m.id);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(StructureRequest) {
-  f("id", m.id);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(UserdataRequest) {
-  f("id", m.id);
-  f("path", m.path);
-  f("key", m.key);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Switch) {
-  f("id", m.id);
-  f("base", m.base);
-  f("revision", m.revision);
-  f("hash", m.hash);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Welcome) {
-  f("version", m.version);
-  f("role", m.role);
-  f("robot", m.robot);
-  f("session", m.session);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Refusal) {
-  f("code", m.code);
-  f("reason", m.reason);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Status) {
-  f("status", m.kind);
-  f("behavior", m.behavior);
-  f("name", m.name);
-  f("detail", m.detail);
-  f("command", m.command);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Heartbeat) {
-  f("behavior", m.behavior);
-  f("checksum", m.checksum);
-  f("autonomy", m.autonomy);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Transition) {
-  f("state", m.state);
-  f("outcome", m.outcome);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Entered) {
-  f("state", m.state);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(OutcomeRequest) {
-  f("state", m.state);
-  f("outcome", m.outcome);
-  f("required", m.required);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(RequestWithdrawn) {
-  f("state", m.state);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(OutcomeHeld) {
-  f("state", m.state);
-  f("outcome", m.outcome);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(CommandFeedback) {
-  f("command", m.command);
-  f("accepted", m.accepted);
-  f("reason", m.reason);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(LogLine) {
-  f("severity", m.severity);
-  f("state", m.state);
-  f("text", m.text);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(InputRequest) {
-  f("state", m.state);
-  f("request", m.request);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Structure) {
-  f("command", m.command);
-  f("behavior", m.behavior);
-  f("document", m.document);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(UserdataValue) {
-  f("command", m.command);
-  f("path", m.path);
-  f("key", m.key);
-  f("found", m.found);
-  f("value", m.value);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Locked) {
-  f("state", m.state);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Unlocked) {
-  f("state", m.state);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Paused) {}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Resumed) {}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(AutonomyChanged) {
-  f("level", m.level);
-}
-TANDEM_LINK_END
-TANDEM_LINK_FIELDS(Snapshot) {
-  f("command", m.command);
-  f("behavior", m.behavior);
-  f("name", m.name);
-  f("hash", m.hash);
-  f("autonomy", m.autonomy);
-  f("paused", m.paused);
-  f("active", m.active);
-  f("locked", m.locked);
-}
-TANDEM_LINK_END
+TANDEM_LINK_SCHEMA(Hello,
+    f("version", m.version); f("token", m.token); f("client", m.client); f("encoding", m.encoding);)
+TANDEM_LINK_SCHEMA(Start,
+    f("id", m.id); f("behavior", m.behavior); f("hash", m.hash); f("revision", m.revision);
+    f("parameters", m.parameters); f("inputs", m.inputs); f("autonomy", m.autonomy);)
+TANDEM_LINK_SCHEMA(Attach, f("id", m.id);)
+TANDEM_LINK_SCHEMA(Sync, f("id", m.id);)
+TANDEM_LINK_SCHEMA(StructureRequest, f("id", m.id);)
+TANDEM_LINK_SCHEMA(UserdataRequest, f("id", m.id); f("path", m.path); f("key", m.key);)
+TANDEM_LINK_SCHEMA(Switch, f("id", m.id); f("base", m.base); f("revision", m.revision); f("hash", m.hash);)
+TANDEM_LINK_SCHEMA(Welcome, f("version", m.version); f("role", m.role); f("robot", m.robot); f("session", m.session);)
+TANDEM_LINK_SCHEMA(Refusal, f("code", m.code); f("reason", m.reason);)
+TANDEM_LINK_SCHEMA(Status,
+    f("status", m.kind); f("behavior", m.behavior); f("name", m.name); f("detail", m.detail);
+    f("command", m.command);)
+TANDEM_LINK_SCHEMA(Heartbeat, f("behavior", m.behavior); f("checksum", m.checksum); f("autonomy", m.autonomy);)
+TANDEM_LINK_SCHEMA(Transition, f("state", m.state); f("outcome", m.outcome);)
+TANDEM_LINK_SCHEMA(Entered, f("state", m.state);)
+TANDEM_LINK_SCHEMA(OutcomeRequest, f("state", m.state); f("outcome", m.outcome); f("required", m.required);)
+TANDEM_LINK_SCHEMA(RequestWithdrawn, f("state", m.state);)
+TANDEM_LINK_SCHEMA(OutcomeHeld, f("state", m.state); f("outcome", m.outcome);)
+TANDEM_LINK_SCHEMA(CommandFeedback, f("command", m.command); f("accepted", m.accepted); f("reason", m.reason);)
+TANDEM_LINK_SCHEMA(LogLine, f("severity", m.severity); f("state", m.state); f("text", m.text);)
+TANDEM_LINK_SCHEMA(InputRequest, f("state", m.state); f("request", m.request);)
+TANDEM_LINK_SCHEMA(Structure, f("command", m.command); f("behavior", m.behavior); f("document", m.document);)
+TANDEM_LINK_SCHEMA(UserdataValue,
+    f("command", m.command); f("path", m.path); f("key", m.key); f("found", m.found); f("value", m.value);)
+TANDEM_LINK_SCHEMA(Locked, f("state", m.state);)
+TANDEM_LINK_SCHEMA(Unlocked, f("state", m.state);)
+TANDEM_LINK_SCHEMA(Paused)
+TANDEM_LINK_SCHEMA(Resumed)
+TANDEM_LINK_SCHEMA(AutonomyChanged, f("level", m.level);)
+TANDEM_LINK_SCHEMA(Snapshot,
+    f("command", m.command); f("behavior", m.behavior); f("name", m.name); f("hash", m.hash);
+    f("autonomy", m.autonomy); f("paused", m.paused); f("active", m.active); f("locked", m.locked);)
 
-#undef TANDEM_LINK_FIELDS
-#undef TANDEM_LINK_END
+// clang-format on
+#undef TANDEM_LINK_SCHEMA
 
 // ---------------------------------------------------------------------------------------------
 // Enumerations: integers in MessagePack, names in JSON.
@@ -659,7 +515,7 @@ std::optional<DecodeError> scan_msgpack(std::string_view bytes, std::size_t max_
     if (t <= 0x7f || t >= 0xe0) {
       // fixint
     } else if (t <= 0x8f) {
-      children = 2u * (t & 0x0fu);
+      children = std::uint64_t{2} * (t & 0x0fu);
     } else if (t <= 0x9f) {
       children = t & 0x0fu;
     } else if (t <= 0xbf) {

@@ -531,17 +531,13 @@ void WebSocketServer::Impl::opened(const std::shared_ptr<Session>& session) {
 }
 
 void WebSocketServer::Impl::ended(const Session& session, const std::string& reason) {
-  const SessionInfo info = session.info();
+  const SessionInfo& info = session.info();  // the session lives on: its own handler holds it
   bool was_open = false;
   {
     const std::lock_guard lock(info_mutex_);
     was_open = infos_.erase(info.id) > 0;
   }
-  // The session may be the one running this: keep it alive until its handler returns.
-  if (const auto it = sessions_.find(info.id); it != sessions_.end()) {
-    net::post(ioc_, [keep = std::move(it->second)] {});
-    sessions_.erase(it);
-  }
+  sessions_.erase(info.id);
   if (was_open) {
     log(Severity::info,
         "session " + std::to_string(info.id) + " (" + info.user + ", " + info.peer + ") closed: " + reason);
@@ -593,7 +589,10 @@ void WebSocketServer::Impl::drain() {
 void WebSocketServer::Impl::close(SessionId session, std::string reason) {
   if (stopped_) return;
   net::post(ioc_, [this, session, reason = std::move(reason)]() mutable {
-    if (const auto it = sessions_.find(session); it != sessions_.end()) it->second->close(std::move(reason));
+    if (const auto it = sessions_.find(session); it != sessions_.end()) {
+      const auto keep = it->second;  // alive whatever close() does to the table
+      keep->close(std::move(reason));
+    }
   });
 }
 
