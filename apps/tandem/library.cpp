@@ -1,15 +1,24 @@
 // The state library every sub-command uses, and parsing of NAME=VALUE arguments.
 
+#include <filesystem>
 #include <iostream>
 
 #include "app.hpp"
+#include "tandem/model/plugin.hpp"
 #include "tandem/states/generic.hpp"
 
 namespace tandem::app {
 
-std::shared_ptr<StateRegistry> load_library(const Shared& /*shared*/, bool /*quiet*/) {
+std::shared_ptr<StateRegistry> load_library(const Shared& shared, bool quiet) {
   auto registry = std::make_shared<StateRegistry>();
   states::register_generic_states(*registry);
+  const std::vector<std::filesystem::path> options(shared.plugin_paths.begin(), shared.plugin_paths.end());
+  const model::PluginReport report = model::load_plugins(*registry, model::plugin_search_path(options));
+  // A plugin that fails is reported and skipped: the others and the built-in states still work.
+  if (!quiet || !report.ok()) {
+    const std::string summary = report.summary(false);
+    if (!summary.empty()) std::cerr << summary << (summary.back() == '\n' ? "" : "\n");
+  }
   return registry;
 }
 

@@ -34,7 +34,7 @@ struct OpArgs {
 constexpr int refused = 1, unreachable = 3, silent = 4;
 
 class Session {
- public:
+public:
   explicit Session(const OpArgs& args) : args_(args) {}
 
   /// Connects and waits for the welcome; prints why not and returns false on failure.
@@ -132,7 +132,7 @@ class Session {
   }
   void stop() { client_->stop(); }
 
- private:
+private:
   void index_paths(const Value& container, const std::string& path) {
     paths_[state_id_of(path)] = path;
     if (!container.contains("states")) return;

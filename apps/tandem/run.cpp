@@ -29,7 +29,7 @@ struct RunArgs {
 
 /// Ctrl-C (SIGINT) and SIGTERM preempt the behavior cleanly instead of killing the process.
 class Interrupts {
- public:
+public:
   explicit Interrupts(engine::Executive& executive) {
     sigemptyset(&set_);
     sigaddset(&set_, SIGINT);
@@ -52,7 +52,7 @@ class Interrupts {
   Interrupts(const Interrupts&) = delete;
   Interrupts& operator=(const Interrupts&) = delete;
 
- private:
+private:
   sigset_t set_{};
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "app.hpp"
+#include "tandem/model/library.hpp"
 
 namespace tandem::app {
 
@@ -12,25 +13,6 @@ struct StatesArgs {
   std::string name;
   bool json = false;
 };
-
-Value spec_json(const Implementation& impl) {
-  Value j;
-  j["name"] = impl.name;
-  j["description"] = impl.spec.description;
-  j["outcomes"] = impl.spec.outcomes;
-  j["origin"] = impl.origin;
-  for (const auto& k : impl.spec.input_keys) j["input_keys"].push_back({{"name", k.name}, {"doc", k.doc}});
-  for (const auto& k : impl.spec.output_keys) j["output_keys"].push_back({{"name", k.name}, {"doc", k.doc}});
-  for (const auto& p : impl.spec.parameters) {
-    Value pj{{"name", p.name}, {"type", to_string(p.type)}, {"doc", p.doc}};
-    if (p.default_value) pj["default"] = *p.default_value;
-    if (p.min) pj["min"] = *p.min;
-    if (p.max) pj["max"] = *p.max;
-    if (!p.options.empty()) pj["options"] = p.options;
-    j["parameters"].push_back(pj);
-  }
-  return j;
-}
 
 void print_spec(const Implementation& impl) {
   const StateSpec& s = impl.spec;
@@ -68,16 +50,14 @@ int run_states(const StatesArgs& args, const Shared& shared) {
       return 1;
     }
     if (args.json) {
-      std::cout << spec_json(*impl).dump(2) << "\n";
+      std::cout << model::implementation_to_json(*impl).dump(2) << "\n";
     } else {
       print_spec(*impl);
     }
     return 0;
   }
   if (args.json) {
-    Value all = Value::array();
-    for (const auto& name : registry->names()) all.push_back(spec_json(*registry->find(name)));
-    std::cout << all.dump(2) << "\n";
+    std::cout << model::library_to_json(*registry).dump(2) << "\n";
     return 0;
   }
   for (const auto& name : registry->names()) {

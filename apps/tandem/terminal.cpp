@@ -56,9 +56,12 @@ void TerminalOperator::on_event(const Event& e) {
   const std::string path(e.path);
   switch (e.kind) {
     case EventKind::entered: print(at + "-> " + path); break;
-    case EventKind::exited:
+    case EventKind::exited: {
       if (e.outcome >= 0) print(at + "   " + path + " : " + std::string(e.outcome_name));
+      const std::lock_guard lock(mutex_);
+      std::erase_if(questions_, [&](const Question& o) { return o.path == path; });
       break;
+    }
     case EventKind::outcome_requested: {
       Question q{Question::Kind::outcome, path, std::string(e.outcome_name),
                  path + " suggests '" + std::string(e.outcome_name) + "', which requires autonomy above '" +
@@ -100,9 +103,22 @@ void TerminalOperator::on_event(const Event& e) {
       print(at + "   [" + std::string(to_string(e.severity)) + "] " + (path.empty() ? "" : path + ": ") +
             std::string(e.message));
       break;
-    case EventKind::feedback:
+    case EventKind::feedback: {
       if (!e.accepted) print(at + "!  " + std::string(e.outcome_name) + " refused: " + std::string(e.message));
+      // A refused answer leaves its question open for the next line; an accepted one closes it.
+      const std::lock_guard lock(mutex_);
+      for (auto it = questions_.begin(); it != questions_.end(); ++it) {
+        if (it->answer != e.command) continue;
+        if (e.accepted) {
+          questions_.erase(it);
+        } else {
+          it->answer = 0;
+          changed_.notify_all();
+        }
+        break;
+      }
       break;
+    }
     default: break;
   }
 }
@@ -159,11 +175,11 @@ void TerminalOperator::command(const std::string& line) {
 
 void TerminalOperator::answer(const Question& q, const std::string& line) {
   if (q.kind == Question::Kind::input) {
-    executive_.submit({.id = next_id_++, .action = command::AnswerInput{q.path, typed(line)}});
+    executive_.submit({.id = q.answer, .action = command::AnswerInput{q.path, typed(line)}});
   } else if (line.empty() || line == "y" || line == "yes") {
-    executive_.submit({.id = next_id_++, .action = command::Confirm{q.path, q.outcome}});
+    executive_.submit({.id = q.answer, .action = command::Confirm{q.path, q.outcome}});
   } else {
-    executive_.submit({.id = next_id_++, .action = command::Force{line, q.path}});
+    executive_.submit({.id = q.answer, .action = command::Force{line, q.path}});
   }
 }
 
@@ -174,7 +190,10 @@ void TerminalOperator::reader() {
     {
       std::unique_lock lock(mutex_);
       if (stopping_) return;
-      while (!lines_.empty() && (lines_.front().starts_with(":") || !questions_.empty())) {
+      const auto open = [&] {
+        return std::find_if(questions_.begin(), questions_.end(), [](const Question& q) { return q.answer == 0; });
+      };
+      while (!lines_.empty() && (lines_.front().starts_with(":") || open() != questions_.end())) {
         std::string line = std::move(lines_.front());
         lines_.pop_front();
         if (line.starts_with(":")) {
@@ -183,14 +202,15 @@ void TerminalOperator::reader() {
           lock.lock();
           continue;
         }
-        Question q = std::move(questions_.front());
-        questions_.pop_front();
+        auto q = open();
+        q->answer = next_id_++;
+        const Question asked = *q;
         lock.unlock();
-        answer(q, line);
+        answer(asked, line);
         lock.lock();
       }
       if (eof_) {
-        if (!questions_.empty()) {
+        if (open() != questions_.end()) {
           questions_.clear();
           lock.unlock();
           print("!  no answer on standard input: preempting");

@@ -16,7 +16,7 @@
 namespace tandem::app {
 
 class TerminalOperator final : public engine::Listener {
- public:
+public:
   TerminalOperator(engine::Executive& executive, std::FILE* out);
   ~TerminalOperator() override;
   TerminalOperator(const TerminalOperator&) = delete;
@@ -31,12 +31,13 @@ class TerminalOperator final : public engine::Listener {
   /// How the behavior ended: set once it has.
   [[nodiscard]] std::optional<engine::StatusReport> result() const;
 
- private:
+private:
   struct Question {
     enum class Kind { outcome, input } kind;
     std::string path;
-    std::string outcome;  ///< outcome: what the robot suggests
-    std::string text;     ///< what is printed
+    std::string outcome;   ///< outcome: what the robot suggests
+    std::string text;      ///< what is printed
+    CommandId answer = 0;  ///< the command that answered it, while its feedback is awaited
   };
   void reader();
   void answer(const Question& q, const std::string& line);
