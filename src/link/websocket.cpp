@@ -42,6 +42,7 @@ using tcp = net::ip::tcp;
 using SteadyTime = std::chrono::steady_clock::time_point;
 using Stream = websocket::stream<beast::tcp_stream>;
 using WorkGuard = net::executor_work_guard<net::io_context::executor_type>;
+using namespace std::chrono_literals;
 
 /// One encoded message waiting to be written; shared by every session that receives it.
 struct Frame {
@@ -112,7 +113,7 @@ void run_io(net::io_context& ioc, const std::function<void(Severity, const std::
 // Server
 
 class WebSocketServer::Impl {
- public:
+public:
   class Session;
 
   Impl(ServerOptions options, ServerCallbacks callbacks);
@@ -171,7 +172,7 @@ class WebSocketServer::Impl {
   const ServerCallbacks callbacks_;
   Deduplicator dedup_;
 
- private:
+private:
   struct Outgoing {
     SessionId to = 0;
     bool all = false;
@@ -204,7 +205,7 @@ class WebSocketServer::Impl {
 };
 
 class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Session> {
- public:
+public:
   Session(Impl& server, tcp::socket socket, SessionId id)
       : server_(server), ws_(std::move(socket)), hello_timer_(ws_.get_executor()) {
     info_.id = id;
@@ -264,7 +265,7 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
     beast::get_lowest_layer(ws_).close();
   }
 
- private:
+private:
   [[nodiscard]] std::string describe() const {
     if (!welcomed_) return "connection from " + info_.peer;
     return "session " + std::to_string(info_.id) + " (" + info_.user + ", " + std::string(to_string(info_.role)) +
@@ -296,13 +297,15 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
   }
 
   void read() {
+    read_pending_ = true;
     ws_.async_read(buffer_,
                    [self = shared_from_this()](const beast::error_code& ec, std::size_t) { self->on_read(ec); });
   }
 
   void on_read(const beast::error_code& ec) {
+    read_pending_ = false;
     if (ec) {
-      finish(reason_of(ec, ws_, "the client"));
+      finish(close_reason_ ? *close_reason_ : reason_of(ec, ws_, "the client"));
       return;
     }
     const Encoding frame = ws_.got_text() ? Encoding::json : Encoding::msgpack;
@@ -314,13 +317,15 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
       }
     }
     buffer_.consume(buffer_.size());
-    if (!finished_) read();
+    if (!finished_ && !stop_reading_) read();
   }
 
   void handle_hello(std::string_view bytes, Encoding frame) {
     hello_timer_.cancel();
     const DecodeLimits limits{server_.options_.max_message_size, DecodeLimits{}.max_depth};
     Decoded decoded = decode(bytes, frame, limits);
+    // A refusal follows with a close handshake, which does its own reading: the read loop ends here.
+    stop_reading_ = true;
     if (!decoded) {
       refuse(RefusalCode::malformed, "the first message is broken: " + decoded.error().message(), frame);
       return;
@@ -349,6 +354,7 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
              "this robot accepts at most " + std::to_string(server_.options_.max_sessions) + " sessions", wanted);
       return;
     }
+    stop_reading_ = false;
     welcomed_ = true;
     info_.role = grant->role;
     info_.user = grant->name;
@@ -423,6 +429,14 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
       if (close_reason_ && !close_sent_ && accepted_) {
         close_sent_ = true;
         closing_ = true;
+        if (read_pending_) {
+          // Beast 1.74 must not close while a read waits (a close that times out then trips an
+          // assertion of its own, boostorg/beast#2264): end the TCP stream after what was
+          // written instead; the client sees it end, closes, and the pending read finishes.
+          beast::error_code ignored;
+          beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_send, ignored);
+          return;
+        }
         ws_.async_close(websocket::close_reason(close_code_, close_text(*close_reason_)),
                         [self = shared_from_this()](const beast::error_code&) {
                           self->finish(*self->close_reason_);
@@ -472,6 +486,8 @@ class WebSocketServer::Impl::Session : public std::enable_shared_from_this<Sessi
   bool writing_ = false;
   bool closing_ = false;  // refused or closing: nothing more is read or queued
   bool close_sent_ = false;
+  bool read_pending_ = false;
+  bool stop_reading_ = false;  // the handshake failed: no more reads, a close handshake follows
   bool finished_ = false;
 };
 
@@ -642,7 +658,7 @@ void WebSocketServer::stop() {
 // Client
 
 class WebSocketClient::Impl {
- public:
+public:
   struct Connection {
     explicit Connection(net::io_context& ioc) : ws(ioc), welcome_timer(ioc) {}
     Stream ws;
@@ -675,7 +691,7 @@ class WebSocketClient::Impl {
   }
   void stop();
 
- private:
+private:
   struct Pending {
     CommandId id = 0;
     Message message;
@@ -1022,7 +1038,8 @@ void WebSocketClient::Impl::stop() {
       // Say goodbye properly, but do not wait long for the robot's answer.
       c->dead = true;
       c->welcome_timer.cancel();
-      stop_timer_.expires_after(std::chrono::milliseconds(500));
+      // Before the close handshake could time out (see the server's write_next on Beast 1.74).
+      stop_timer_.expires_after(std::min<std::chrono::milliseconds>(500ms, options_.connect_timeout / 2));
       stop_timer_.async_wait([this](const beast::error_code&) { ioc_.stop(); });
       c->ws.async_close(websocket::close_code::normal, [this, c](const beast::error_code&) {
         beast::get_lowest_layer(c->ws).close();

@@ -34,7 +34,7 @@ const std::string kFile =
 }
 
 class TempFile {
- public:
+public:
   explicit TempFile(const std::string& text, std::filesystem::perms perms = std::filesystem::perms::owner_read |
                                                                             std::filesystem::perms::owner_write)
       : path_(std::filesystem::temp_directory_path() /
@@ -51,7 +51,7 @@ class TempFile {
   TempFile& operator=(const TempFile&) = delete;
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
- private:
+private:
   std::filesystem::path path_;
 };
 

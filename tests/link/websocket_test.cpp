@@ -219,10 +219,7 @@ TEST(WebSocket, NoHelloInTimeIsRefused) {
   ASSERT_TRUE(std::holds_alternative<Refusal>(*refusal));
   EXPECT_EQ(std::get<Refusal>(*refusal).code, RefusalCode::timeout);
   EXPECT_EQ(std::get<Refusal>(*refusal).reason, "no hello within 200 ms of connecting");
-  const auto close = silent.receive();
-  ASSERT_TRUE(close.has_value());
-  EXPECT_EQ(close->opcode, Opcode::close);
-  EXPECT_EQ(close->close_code(), 1008) << "policy violation";
+  EXPECT_TRUE(silent.wait_closed()) << "then the connection ends";
   EXPECT_TRUE(server_probe.log.contains("refused connection from"));
 
   // Without even a WebSocket upgrade, the connection is simply dropped.
@@ -244,6 +241,9 @@ TEST(WebSocket, TheFirstMessageMustBeAValidHelloOfThisVersion) {
     EXPECT_EQ(frame->opcode, opcode) << "answered in the encoding of the first frame";
     const auto m = decoded(frame);
     if (!m || !std::holds_alternative<Refusal>(*m)) return std::nullopt;
+    const auto close = ws.receive();
+    EXPECT_TRUE(close && close->opcode == Opcode::close);
+    EXPECT_EQ(close ? close->close_code() : 0, 1008) << "policy violation";
     EXPECT_TRUE(ws.wait_closed());
     return std::get<Refusal>(*m);
   };

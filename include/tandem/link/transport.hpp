@@ -64,7 +64,7 @@ class Server {
   virtual void send(SessionId session, Message message) = 0;
   /// Queues a message for every open session.
   virtual void broadcast(Message message) = 0;
-  /// Ends a session; its client sees `reason` in the close frame.
+  /// Ends a session once what is queued for it has been written; `reason` goes to on_close.
   virtual void close(SessionId session, std::string reason) = 0;
   [[nodiscard]] virtual std::vector<SessionInfo> sessions() const = 0;
   [[nodiscard]] virtual ServerStats stats() const = 0;

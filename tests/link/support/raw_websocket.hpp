@@ -31,7 +31,7 @@ struct RawFrame {
 };
 
 class RawWebSocket {
- public:
+public:
   /// Connects to 127.0.0.1:port and performs the WebSocket upgrade; see upgraded().
   explicit RawWebSocket(std::uint16_t port, bool upgrade = true) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -79,8 +79,8 @@ class RawWebSocket {
   bool send_binary(std::string_view payload) { return send(Opcode::binary, payload); }
   bool send_text(std::string_view payload) { return send(Opcode::text, payload); }
 
-  /// The next data or close frame (pings are answered on the way), nullopt when nothing came
-  /// within `timeout` or the connection ended.
+  /// The next data or close frame, nullopt when nothing came within `timeout` or the connection
+  /// ended. Like any client, it answers pings, and answers a close frame with one.
   [[nodiscard]] std::optional<RawFrame> receive(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (true) {
@@ -90,6 +90,7 @@ class RawWebSocket {
           continue;
         }
         if (frame->opcode == Opcode::pong) continue;
+        if (frame->opcode == Opcode::close) send(Opcode::close, frame->payload.substr(0, 2));
         return frame;
       }
       if (!fill(deadline)) return std::nullopt;
@@ -100,13 +101,15 @@ class RawWebSocket {
   [[nodiscard]] bool wait_closed(std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (!eof_) {
-      buffer_.clear();
-      if (!fill(deadline) && !eof_) return false;
+      if (receive(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()))) {
+        continue;
+      }
+      if (!eof_) return false;
     }
     return true;
   }
 
- private:
+private:
   bool do_upgrade(std::uint16_t port) {
     const std::string request = "GET / HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) +
                                 "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
