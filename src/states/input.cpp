@@ -196,7 +196,7 @@ Input::Checked Input::check(const Value& answer) const {
           double parsed = 0;
           const char* begin = s.data() + first;
           const char* end = s.data() + last + 1;
-          if (*begin == '+') ++begin;
+          if (*begin == '+' && begin + 1 < end && begin[1] != '-') ++begin;  // from_chars takes no '+'
           const auto [ptr, ec] = std::from_chars(begin, end, parsed);
           if (ec == std::errc() && ptr == end && std::isfinite(parsed)) {
             d = parsed;

@@ -93,6 +93,7 @@ TEST(Input, Numbers) {
   EXPECT_EQ(in.check(4).value, Value(4));
   EXPECT_EQ(in.check(" 2.5 ").value, Value(2.5));  // typed into a text field
   EXPECT_EQ(in.check("+7").value, Value(7.0));
+  EXPECT_FALSE(in.check("+-7").value);
   EXPECT_EQ(in.check(11).error, "11 is above the maximum 10.0");
   EXPECT_EQ(in.check(-1).error, "-1 is below the minimum 0.0");
   EXPECT_EQ(in.check("ten").error, "a number was expected, got a text \"ten\"");

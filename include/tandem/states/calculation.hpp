@@ -13,14 +13,15 @@ namespace tandem::states {
 
 /// output_value = expression(x), where x is the value of input key `input_value`.
 class Calculation final : public State {
- public:
+public:
   explicit Calculation(const Parameters& parameters, SandboxLimits limits = {});
   [[nodiscard]] static StateSpec spec();
 
-  void on_start(Context& ctx) override;  ///< compiles the expression
+  /// Compiles the expression, naming the state in errors (execute does it if on_start never ran).
+  void on_start(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string source_;
   SandboxLimits limits_;
   std::optional<Expression> expression_;
@@ -29,16 +30,17 @@ class Calculation final : public State {
 /// output_value = expression(k1, k2, ...), where each input key named by `input_keys` is a
 /// variable of the expression under its own name.
 class FlexibleCalculation final : public State {
- public:
+public:
   explicit FlexibleCalculation(const Parameters& parameters, SandboxLimits limits = {});
   [[nodiscard]] static StateSpec spec();
   /// The interface of an instantiation: one input key per name in `input_keys`.
   [[nodiscard]] static StateSpec specialize(const Parameters& parameters);
 
+  /// Compiles the expression, naming the state in errors (execute does it if on_start never ran).
   void on_start(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string source_;
   std::vector<std::string> keys_;
   SandboxLimits limits_;

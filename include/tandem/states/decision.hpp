@@ -13,16 +13,17 @@ namespace tandem::states {
 
 /// Finishes with the outcome whose name expression(x) returns, x being input key `input_value`.
 class Decision final : public State {
- public:
+public:
   explicit Decision(const Parameters& parameters, SandboxLimits limits = {});
   [[nodiscard]] static StateSpec spec();
   /// The interface of an instantiation: the outcomes named by `outcomes`.
   [[nodiscard]] static StateSpec specialize(const Parameters& parameters);
 
+  /// Compiles the expression, naming the state in errors (execute does it if on_start never ran).
   void on_start(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string source_;
   std::vector<std::string> outcomes_;
   SandboxLimits limits_;
@@ -33,7 +34,7 @@ class Decision final : public State {
 /// so the outcome's autonomy level decides whether the robot takes it alone or asks the operator to
 /// confirm; without one it returns nothing and waits until the operator forces an outcome.
 class OperatorDecision final : public State {
- public:
+public:
   explicit OperatorDecision(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
   [[nodiscard]] static StateSpec specialize(const Parameters& parameters);
@@ -41,7 +42,7 @@ class OperatorDecision final : public State {
   void on_enter(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string hint_;
   std::string suggestion_;
 };

@@ -40,7 +40,7 @@ struct SandboxLimits {
 };
 
 class Expression {
- public:
+public:
   /// Compiles `source` with the free variables `variables` (Lua names: identifiers that are not Lua
   /// keywords). `where` names the owner (a state's path) in every error. Throws LogicError naming
   /// `where` and quoting the source when it does not compile or a variable name is not a Lua name.
@@ -75,7 +75,7 @@ class Expression {
   [[nodiscard]] static bool is_lua_name(std::string_view name) noexcept;
   [[nodiscard]] static std::string quote(std::string_view source);
 
- private:
+private:
   std::string where_;
   std::string source_;
   std::vector<std::string> variables_;

@@ -31,7 +31,7 @@ enum class InputType { number, text, point2d, point3d, pose, selection };
 ///              an orientation the identity               -> the same, quaternion normalised
 ///   selection  one of `options` (its text, or its index)   -> the option's text
 class Input final : public State {
- public:
+public:
   explicit Input(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
 
@@ -47,7 +47,7 @@ class Input final : public State {
   void on_enter(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   InputType type_;
   std::string prompt_;
   std::vector<std::string> options_;

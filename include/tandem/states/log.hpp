@@ -9,21 +9,21 @@ namespace tandem::states {
 
 /// Logs a fixed text when entered, then finishes with `done`.
 class Log final : public State {
- public:
+public:
   explicit Log(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
 
   void on_enter(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string text_;
   Severity severity_;
 };
 
 /// Logs the value of its input key `data` when entered, then finishes with `done`.
 class LogKey final : public State {
- public:
+public:
   explicit LogKey(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
 
@@ -34,7 +34,7 @@ class LogKey final : public State {
   void on_enter(Context& ctx) override;
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   std::string text_;
   Severity severity_;
 };

@@ -8,13 +8,13 @@ namespace tandem::states {
 /// Writes parameter `value` to output key `data` (remap it to the key to set), then finishes with
 /// `done`.
 class SetUserdata final : public State {
- public:
+public:
   explicit SetUserdata(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
 
   [[nodiscard]] Outcome execute(Context& ctx) override;
 
- private:
+private:
   Value value_;
 };
 

@@ -8,7 +8,7 @@ namespace tandem::states {
 /// Finishes with `done` once `seconds` have passed on the behavior's clock since it was entered.
 /// Time spent paused does not count: after a pause it waits only for what was left.
 class Wait final : public State {
- public:
+public:
   explicit Wait(const Parameters& parameters);
   [[nodiscard]] static StateSpec spec();
 
@@ -17,7 +17,7 @@ class Wait final : public State {
   void on_pause(Context& ctx) override;
   void on_resume(Context& ctx) override;
 
- private:
+private:
   Duration duration_;
   Time deadline_{};
   Time paused_at_{};
