@@ -157,7 +157,7 @@ struct IsOptional<std::optional<T>> : std::true_type {};
 // Writing
 
 class Writer {
- public:
+public:
   Writer(Encoding encoding, std::string_view type_name, MessageType type) : encoding_(encoding) {
     if (encoding_ == Encoding::msgpack) {
       out_ = Value::array();
@@ -201,7 +201,7 @@ class Writer {
 
   [[nodiscard]] Value take() && { return std::move(out_); }
 
- private:
+private:
   template <class T>
   [[nodiscard]] Value wire(const T& v) const {
     if constexpr (IsOptional<T>::value) {
@@ -230,7 +230,7 @@ class Writer {
 // Reading
 
 class Reader {
- public:
+public:
   Reader(Encoding encoding, const Value& in, std::string_view type_name)
       : encoding_(encoding), in_(in), type_(type_name) {}
 
@@ -321,7 +321,7 @@ class Reader {
     error_ = DecodeError{std::move(what), std::string(type_) + "." + std::string(name)};
   }
 
- private:
+private:
   [[nodiscard]] static bool required(std::string_view name) noexcept {
     return name == "id" || name == "version" || name == "token";
   }

@@ -40,7 +40,7 @@ struct Grant {
 };
 
 class TokenStore {
- public:
+public:
   TokenStore() = default;
 
   /// Parses token lines; throws tandem::Error naming `origin` and the line for any mistake
@@ -64,7 +64,7 @@ class TokenStore {
   /// Things worth telling the robot's owner that do not prevent use (a file readable by others).
   [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return warnings_; }
 
- private:
+private:
   struct Entry {
     std::string token;
     Grant grant;

@@ -31,7 +31,7 @@ struct DecodeLimits {
 
 /// A decoded message, or why there is none.
 class Decoded {
- public:
+public:
   Decoded(Message message) : result_(std::move(message)) {}  // NOLINT(google-explicit-constructor)
   Decoded(DecodeError error) : result_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
@@ -43,7 +43,7 @@ class Decoded {
   /// Precondition: !ok().
   [[nodiscard]] const DecodeError& error() const& { return std::get<DecodeError>(result_); }
 
- private:
+private:
   std::variant<Message, DecodeError> result_;
 };
 

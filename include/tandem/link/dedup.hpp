@@ -19,7 +19,7 @@
 namespace tandem::link {
 
 class Deduplicator {
- public:
+public:
   explicit Deduplicator(std::size_t capacity = 4096);
 
   enum class Verdict : std::uint8_t { fresh, pending, answered };
@@ -38,7 +38,7 @@ class Deduplicator {
   [[nodiscard]] std::size_t size() const;
   [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }
 
- private:
+private:
   void remember(CommandId id, std::optional<CommandFeedback> feedback);
 
   const std::size_t capacity_;

@@ -54,7 +54,7 @@ struct ServerStats {
 
 /// The robot's end: accepts clients, each a session with its own send queue.
 class Server {
- public:
+public:
   Server() = default;
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
@@ -99,7 +99,7 @@ struct ClientStats {
 /// until their feedback arrives and sent again after a reconnect or when it is late, so that no
 /// command is lost; the robot applies the copies once.
 class Client {
- public:
+public:
   Client() = default;
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;
@@ -121,7 +121,7 @@ class Client {
   /// Closes the connection and stops reconnecting; no callback runs after it returns.
   virtual void stop() = 0;
 
- private:
+private:
   virtual CommandId do_send(Message message, FeedbackHandler on_feedback) = 0;
 };
 

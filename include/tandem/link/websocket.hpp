@@ -40,7 +40,7 @@ struct ServerOptions {
 };
 
 class WebSocketServer final : public Server {
- public:
+public:
   /// Binds and starts accepting at once; throws tandem::Error when the address cannot be bound.
   WebSocketServer(ServerOptions options, ServerCallbacks callbacks);
   ~WebSocketServer() override;
@@ -55,7 +55,7 @@ class WebSocketServer final : public Server {
   [[nodiscard]] ServerStats stats() const override;
   void stop() override;
 
- private:
+private:
   class Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -89,7 +89,7 @@ struct WebSocketUrl {
 [[nodiscard]] std::optional<WebSocketUrl> parse_websocket_url(std::string_view url);
 
 class WebSocketClient final : public Client {
- public:
+public:
   /// Starts connecting at once; progress is reported through the callbacks.
   WebSocketClient(ClientOptions options, ClientCallbacks callbacks);
   ~WebSocketClient() override;
@@ -101,7 +101,7 @@ class WebSocketClient final : public Client {
   [[nodiscard]] ClientStats stats() const override;
   void stop() override;
 
- private:
+private:
   CommandId do_send(Message message, FeedbackHandler on_feedback) override;
 
   class Impl;

@@ -39,7 +39,7 @@ enum class FaultAction : std::uint8_t { forward, drop, reorder, delay, cut };
 
 /// The decisions for one direction of one connection, reproducible from the seed.
 class FaultDice {
- public:
+public:
   FaultDice(const FaultPlan& plan, std::uint64_t connection, int direction)
       : plan_(plan), random_(plan.seed * 0x9e3779b97f4a7c15ull + connection * 2 + static_cast<unsigned>(direction)) {}
 
@@ -63,7 +63,7 @@ class FaultDice {
     return {};
   }
 
- private:
+private:
   FaultPlan plan_;
   std::mt19937_64 random_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
@@ -80,7 +80,7 @@ struct FaultCounts {
 };
 
 class FaultProxy {
- public:
+public:
   /// Listens on an ephemeral port of 127.0.0.1 and forwards to 127.0.0.1:target.
   FaultProxy(std::uint16_t target, FaultPlan plan) : plan_(plan), target_(target) {
     namespace net = boost::asio;
@@ -111,7 +111,7 @@ class FaultProxy {
   }
   void calm() { set_plan(FaultPlan{}); }
 
- private:
+private:
   using tcp = boost::asio::ip::tcp;
   using error_code = boost::system::error_code;
 
@@ -139,7 +139,7 @@ class FaultProxy {
   };
 
   class Pipe : public std::enable_shared_from_this<Pipe> {
-   public:
+  public:
     Pipe(FaultProxy& proxy, tcp::socket client, std::uint64_t index)
         : proxy_(proxy),
           client_(std::move(client)),
@@ -163,7 +163,7 @@ class FaultProxy {
                             });
     }
 
-   private:
+  private:
     void read(Direction& d) {
       d.from.async_read_some(boost::asio::buffer(d.chunk),
                              [self = shared_from_this(), &d](const error_code& ec, std::size_t n) {

@@ -43,7 +43,7 @@ inline bool eventually(const std::function<bool()>& condition, std::chrono::mill
 /// A thread-safe queue the callbacks fill and the test reads.
 template <class T>
 class Inbox {
- public:
+public:
   void push(T value) {
     {
       const std::lock_guard lock(mutex_);
@@ -83,7 +83,7 @@ class Inbox {
     return {items_.begin(), items_.end()};
   }
 
- private:
+private:
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<T> items_;
@@ -91,7 +91,7 @@ class Inbox {
 };
 
 class Log {
- public:
+public:
   void add(Severity severity, const std::string& text) {
     const std::lock_guard lock(mutex_);
     lines_.push_back(std::string(to_string(severity)) + ": " + text);
@@ -110,7 +110,7 @@ class Log {
     return out;
   }
 
- private:
+private:
   mutable std::mutex mutex_;
   std::vector<std::string> lines_;
 };
