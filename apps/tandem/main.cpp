@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   tandem::app::add_fmt(app, shared);
   tandem::app::add_onboard(app, shared);
   tandem::app::add_op(app, shared);
+  tandem::app::add_ocs(app, shared);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
