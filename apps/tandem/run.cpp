@@ -28,13 +28,17 @@ struct RunArgs {
 };
 
 /// Ctrl-C (SIGINT) and SIGTERM preempt the behavior cleanly instead of killing the process.
+/// Block the signals before any thread starts, so that every thread inherits the mask and only
+/// the waiting thread ever sees them.
 class Interrupts {
 public:
-  explicit Interrupts(engine::Executive& executive) {
+  Interrupts() {
     sigemptyset(&set_);
     sigaddset(&set_, SIGINT);
     sigaddset(&set_, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+  }
+  void forward_to(engine::Executive& executive) {
     thread_ = std::thread([this, &executive] {
       const timespec tick{0, 100'000'000};
       while (!stop_) {
@@ -47,7 +51,7 @@ public:
   }
   ~Interrupts() {
     stop_ = true;
-    thread_.join();
+    if (thread_.joinable()) thread_.join();
   }
   Interrupts(const Interrupts&) = delete;
   Interrupts& operator=(const Interrupts&) = delete;
@@ -87,6 +91,7 @@ int run_behavior(const RunArgs& args, const Shared& shared) {
   options.autonomy = *level;
   auto document = std::make_shared<model::Document>(std::move(parsed.document));
 
+  Interrupts interrupts;
   SteadyClock steady;
   SimulatedClock simulated;
   Clock& clock = args.simulated ? static_cast<Clock&>(simulated) : static_cast<Clock&>(steady);
@@ -94,7 +99,7 @@ int run_behavior(const RunArgs& args, const Shared& shared) {
       clock, {.heartbeat_period = std::chrono::hours(24), .link_loss = {.timeout = std::chrono::hours(24 * 365)}});
   TerminalOperator terminal(executive, stdout);
   executive.add_listener(terminal);
-  Interrupts interrupts(executive);
+  interrupts.forward_to(executive);
   executive.start(
       [document, registry, behaviors, options] {
         auto behavior = model::build_behavior(*document, *registry, behaviors->resolver(), options);
