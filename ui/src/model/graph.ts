@@ -1,0 +1,205 @@
+// One container of a behavior as a graph for the canvas (React Flow's node and edge shapes, but
+// plain data): a node per state, per container outcome, the initial marker and the notes; an edge
+// per transition (state machine, priority) or per (child, outcome) pair of a condition
+// (concurrency). Node ids: "s:NAME" (a state), "o:OUTCOME" (a container outcome), "n:INDEX" (a
+// note), "__initial" (the marker whose edge points at the initial state).
+
+import type { AutonomyLevel, BehaviorDocument, Diagnostic, Position, StateEntry } from './types';
+import { kindOf } from './types';
+import { container, pathOf, type ContainerPath } from './document';
+import { interfaceOf, type Resolver } from './interface';
+
+export const INITIAL_ID = '__initial';
+
+export interface OutcomePort {
+  name: string;
+  autonomy?: AutonomyLevel;
+  /** where it leads: a sibling, a container outcome; undefined when unconnected */
+  target?: string;
+}
+
+export interface StateNodeData {
+  [key: string]: unknown;
+  name: string;
+  path: string;
+  kind: 'implementation' | 'container' | 'behavior';
+  /** what it is: the implementation, "state machine", "concurrency", "priority", or the embedded behavior */
+  type: string;
+  known: boolean;
+  isInitial: boolean;
+  outcomes: OutcomePort[];
+  errors: number;
+  warnings: number;
+  /** the first diagnostic's message, for the marker's tooltip */
+  firstProblem?: string;
+  parameters: [string, unknown][];
+}
+
+export interface OutcomeNodeData {
+  [key: string]: unknown;
+  name: string;
+}
+
+export interface NoteNodeData {
+  [key: string]: unknown;
+  index: number;
+  text: string;
+  size?: Position;
+}
+
+export type CanvasNode =
+  | { id: string; type: 'state'; position: { x: number; y: number }; data: StateNodeData; width?: number; height?: number }
+  | { id: string; type: 'outcome'; position: { x: number; y: number }; data: OutcomeNodeData }
+  | { id: string; type: 'initial'; position: { x: number; y: number }; data: Record<string, unknown> }
+  | { id: string; type: 'note'; position: { x: number; y: number }; data: NoteNodeData };
+
+export interface EdgeData {
+  [key: string]: unknown;
+  kind: 'transition' | 'initial' | 'condition';
+  outcome?: string;
+  autonomy?: AutonomyLevel;
+  condition?: number;
+}
+
+export interface CanvasEdge {
+  id: string;
+  source: string;
+  sourceHandle?: string;
+  target: string;
+  targetHandle?: string;
+  data: EdgeData;
+}
+
+export interface ContainerGraph {
+  nodes: CanvasNode[];
+  edges: CanvasEdge[];
+  /** some element had no position: the editor lays the container out */
+  missingPositions: boolean;
+}
+
+const CONTAINER_LABEL: Record<string, string> = {
+  state_machine: 'state machine',
+  concurrency: 'concurrency',
+  priority: 'priority',
+};
+
+/** Estimated node sizes (the layout runs before the browser has measured anything). */
+export function stateSize(name: string, type: string, outcomes: string[]): { width: number; height: number } {
+  const title = Math.max(name.length * 8.5, type.length * 7) + 36;
+  const ports = outcomes.reduce((w, o) => w + o.length * 7 + 30, 12);
+  return { width: Math.round(Math.max(150, title, ports)), height: 78 };
+}
+
+export function outcomeSize(name: string): { width: number; height: number } {
+  return { width: Math.round(Math.max(90, name.length * 8 + 36)), height: 36 };
+}
+
+export function buildGraph(
+  doc: BehaviorDocument,
+  path: ContainerPath,
+  resolver: Resolver,
+  diagnostics: Diagnostic[] = [],
+): ContainerGraph {
+  const v = container(doc, path);
+  const nodes: CanvasNode[] = [];
+  const edges: CanvasEdge[] = [];
+  let missing = false;
+  const byPath = new Map<string, Diagnostic[]>();
+  for (const d of diagnostics) {
+    if (!d.path) continue;
+    // a diagnostic deeper inside a nested container marks the container's node too
+    for (const s of v.states) {
+      const p = pathOf(path, s.name);
+      if (d.path === p || d.path.startsWith(p + '/')) {
+        const list = byPath.get(p) ?? [];
+        list.push(d);
+        byPath.set(p, list);
+      }
+    }
+  }
+  const concurrency = v.kind === 'concurrency';
+  v.states.forEach((s: StateEntry, i) => {
+    const iface = interfaceOf(s, resolver);
+    const kind = kindOf(s);
+    const type = kind === 'container' ? CONTAINER_LABEL[s.container!] : kind === 'behavior' ? s.behavior! : s.implementation ?? '?';
+    const outcomes: OutcomePort[] = iface.outcomes.map((o) => ({ name: o, autonomy: s.autonomy?.[o], target: s.transitions?.[o] }));
+    // outcomes named in transitions that the interface lacks stay visible (the checker flags them)
+    for (const o of Object.keys(s.transitions ?? {})) {
+      if (!iface.outcomes.includes(o)) outcomes.push({ name: o, autonomy: s.autonomy?.[o], target: s.transitions![o] });
+    }
+    const p = pathOf(path, s.name);
+    const problems = byPath.get(p) ?? [];
+    const position = s.position ?? defaultPosition(i);
+    if (!s.position) missing = true;
+    nodes.push({
+      id: 's:' + s.name,
+      type: 'state',
+      position: { x: position[0], y: position[1] },
+      data: {
+        name: s.name,
+        path: p,
+        kind,
+        type,
+        known: iface.known,
+        isInitial: !concurrency && v.body.initial === s.name,
+        outcomes,
+        errors: problems.filter((d) => d.severity === 'error').length,
+        warnings: problems.filter((d) => d.severity === 'warning').length,
+        firstProblem: problems[0]?.message,
+        parameters: Object.entries(s.parameters ?? {}),
+      },
+    });
+    if (!concurrency) {
+      for (const o of outcomes) {
+        if (!o.target) continue;
+        const sibling = v.states.some((x) => x.name === o.target);
+        const targetId = sibling ? 's:' + o.target : v.outcomes.includes(o.target) ? 'o:' + o.target : undefined;
+        if (!targetId) continue;
+        edges.push({
+          id: `t:${s.name}:${o.name}`,
+          source: 's:' + s.name,
+          sourceHandle: o.name,
+          target: targetId,
+          targetHandle: 'in',
+          data: { kind: 'transition', outcome: o.name, autonomy: o.autonomy },
+        });
+      }
+    }
+  });
+  const layoutOutcomes = v.body.layout?.outcomes ?? {};
+  v.outcomes.forEach((o, i) => {
+    const p = layoutOutcomes[o];
+    if (!p) missing = true;
+    const pos = p ?? [40 + i * 160, 120 + Math.ceil(Math.max(1, v.states.length) / 4) * 140];
+    nodes.push({ id: 'o:' + o, type: 'outcome', position: { x: pos[0], y: pos[1] }, data: { name: o } });
+  });
+  if (concurrency) {
+    (v.body.conditions ?? []).forEach((c, ci) => {
+      for (const [child, outcome] of Object.entries(c.when)) {
+        if (!v.states.some((s) => s.name === child) || !v.outcomes.includes(c.outcome)) continue;
+        edges.push({
+          id: `c:${ci}:${child}`,
+          source: 's:' + child,
+          sourceHandle: outcome,
+          target: 'o:' + c.outcome,
+          targetHandle: 'in',
+          data: { kind: 'condition', outcome, condition: ci },
+        });
+      }
+    });
+  } else if (v.body.initial && v.states.some((s) => s.name === v.body.initial)) {
+    const init = nodes.find((n) => n.id === 's:' + v.body.initial)!;
+    nodes.push({ id: INITIAL_ID, type: 'initial', position: { x: init.position.x + 10, y: init.position.y - 60 }, data: {} });
+    edges.push({ id: 'initial', source: INITIAL_ID, target: init.id, targetHandle: 'in', data: { kind: 'initial' } });
+  } else {
+    nodes.push({ id: INITIAL_ID, type: 'initial', position: { x: 0, y: -60 }, data: {} });
+  }
+  (v.body.layout?.notes ?? []).forEach((n, index) => {
+    nodes.push({ id: 'n:' + index, type: 'note', position: { x: n.position[0], y: n.position[1] }, data: { index, text: n.text, size: n.size } });
+  });
+  return { nodes, edges, missingPositions: missing };
+}
+
+function defaultPosition(i: number): Position {
+  return [40 + (i % 4) * 220, 40 + Math.floor(i / 4) * 140];
+}

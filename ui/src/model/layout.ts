@@ -1,0 +1,111 @@
+// Automatic layout of one container with elkjs (the layered algorithm, top to bottom): states in
+// layers along their transitions, each outcome a port on the bottom edge of its state so that
+// edges leave in the order the outcomes are drawn; container outcomes at the bottom.
+
+import ELK from 'elkjs/lib/elk.bundled.js';
+import type { ElkExtendedEdge, ElkNode, ElkPort } from 'elkjs/lib/elk-api';
+import type { CanvasEdge, CanvasNode } from './graph';
+import { INITIAL_ID, outcomeSize, stateSize } from './graph';
+import type { Position } from './types';
+
+type Engine = { layout(graph: ElkNode): Promise<ElkNode> };
+let elk: Engine | undefined;
+
+/** The browser runs elkjs in a web worker (layout never blocks the editor); node, in-process. */
+export function setLayoutEngine(engine: Engine) {
+  elk = engine;
+}
+
+function engine(): Engine {
+  elk ??= new ELK();
+  return elk;
+}
+
+export interface LayoutResult {
+  /** node id -> top-left position */
+  positions: Record<string, Position>;
+  width: number;
+  height: number;
+}
+
+export interface LayoutOptions {
+  /** measured sizes by node id, when the canvas has them */
+  sizes?: Record<string, { width: number; height: number }>;
+  spacing?: number;
+}
+
+export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions = {}): Promise<LayoutResult> {
+  const spacing = options.spacing ?? 50;
+  const children: ElkNode[] = [];
+  const notes: CanvasNode[] = [];
+  for (const n of nodes) {
+    if (n.type === 'note') {
+      notes.push(n);
+      continue;
+    }
+    const measured = options.sizes?.[n.id];
+    if (n.type === 'state') {
+      const size = measured ?? stateSize(n.data.name, n.data.type, n.data.outcomes.map((o) => o.name));
+      const ports: ElkPort[] = n.data.outcomes.map((o, i) => ({
+        id: `${n.id}::${o.name}`,
+        width: 6,
+        height: 6,
+        layoutOptions: { 'elk.port.side': 'SOUTH', 'elk.port.index': String(n.data.outcomes.length - 1 - i) },
+      }));
+      ports.push({ id: `${n.id}::in`, width: 6, height: 6, layoutOptions: { 'elk.port.side': 'NORTH' } });
+      children.push({ id: n.id, width: size.width, height: size.height, ports, layoutOptions: { 'elk.portConstraints': 'FIXED_ORDER' } });
+    } else if (n.type === 'outcome') {
+      const size = measured ?? outcomeSize(n.data.name);
+      children.push({ id: n.id, width: size.width, height: size.height, layoutOptions: { 'elk.layered.layering.layerConstraint': 'LAST' } });
+    } else {
+      children.push({ id: n.id, width: 24, height: 24, layoutOptions: { 'elk.layered.layering.layerConstraint': 'FIRST' } });
+    }
+  }
+  const ids = new Set(children.map((c) => c.id));
+  const elkEdges: ElkExtendedEdge[] = [];
+  for (const e of edges) {
+    if (!ids.has(e.source) || !ids.has(e.target)) continue;
+    const source = e.source !== INITIAL_ID && e.sourceHandle ? `${e.source}::${e.sourceHandle}` : e.source;
+    const target = e.target.startsWith('s:') ? `${e.target}::in` : e.target;
+    elkEdges.push({ id: e.id, sources: [source], targets: [target] });
+  }
+  // Large containers get fewer crossing-minimisation sweeps: the layout of 500 states stays within
+  // the editor's budget (bench/render.mjs). The canvas draws its own edges, so ELK's edge routes
+  // are not used and the cheapest routing does.
+  const large = children.length > 120;
+  const graph: ElkNode = {
+    id: 'root',
+    layoutOptions: {
+      'elk.algorithm': 'layered',
+      'elk.direction': 'DOWN',
+      'elk.edgeRouting': 'POLYLINE',
+      'elk.spacing.nodeNode': String(spacing),
+      'elk.layered.spacing.nodeNodeBetweenLayers': String(spacing + 10),
+      'elk.spacing.edgeNode': '20',
+      'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
+      'elk.layered.thoroughness': large ? '1' : '7',
+      ...(large ? {} : { 'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES' }),
+      'elk.separateConnectedComponents': 'true',
+    },
+    children,
+    edges: elkEdges,
+  };
+  const out = await engine().layout(graph);
+  const positions: Record<string, Position> = {};
+  let width = 0;
+  let height = 0;
+  for (const c of out.children ?? []) {
+    const x = Math.round((c.x ?? 0) + 40);
+    const y = Math.round((c.y ?? 0) + 40);
+    positions[c.id] = [x, y];
+    width = Math.max(width, x + (c.width ?? 0));
+    height = Math.max(height, y + (c.height ?? 0));
+  }
+  // Notes go to the right of everything, one under the other, in their order.
+  let ny = 40;
+  for (const n of notes) {
+    positions[n.id] = [width + 60, ny];
+    ny += (n.type === 'note' && n.data.size ? n.data.size[1] : 80) + 20;
+  }
+  return { positions, width, height };
+}
