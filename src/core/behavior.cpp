@@ -23,6 +23,7 @@ std::string join_paths(const std::vector<Node*>& nodes) {
 
 Behavior::Behavior(std::unique_ptr<Container> root, BehaviorOptions options)
     : name_(std::move(options.name)),
+      owner_(std::move(options.owner)),
       root_(std::move(root)),
       inputs_(std::move(options.inputs)),
       autonomy_(options.autonomy) {

@@ -27,6 +27,8 @@ struct BehaviorOptions {
   std::vector<std::pair<std::string, Value>> inputs{};
   /// Paths of states whose every outcome waits for the operator.
   std::vector<std::string> breakpoints{};
+  /// Kept alive until the tree is gone: what the tree's code lives in (a compiled behavior's library).
+  std::shared_ptr<const void> owner{};
 };
 
 class Behavior {
@@ -103,6 +105,7 @@ private:
   [[nodiscard]] Node* target_of(const std::string& path, std::string& error, bool require_active) const;
 
   std::string name_;
+  std::shared_ptr<const void> owner_;  ///< declared before root_: released after the tree
   std::unique_ptr<Container> root_;
   std::vector<Observer*> observers_;
   std::vector<Command> commands_;
