@@ -34,7 +34,9 @@ void operator delete(void* p) noexcept {
   if (p) live.fetch_sub(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
   std::free(p);
 }
-void operator delete(void* p, std::size_t) noexcept { operator delete(p); }
+void operator delete(void* p, std::size_t) noexcept {
+  operator delete(p);
+}
 
 namespace {
 
@@ -105,9 +107,8 @@ void CoreTransition(benchmark::State& state) {
     b.tick(now);  // one tick = on_enter + execute + on_exit of one state, and the transition
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["ns_per_transition"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate |
-                                                                    benchmark::Counter::kInvert);
+  state.counters["ns_per_transition"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["events"] = static_cast<double>(rec.entries.size());
 }
 BENCHMARK(CoreTransition)->Arg(1000)->Arg(10000);
@@ -119,7 +120,10 @@ void CoreConcurrencyTick(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   for (std::size_t i = 0; i < n; ++i) cc.add(name_of('c', i), impl, {}, {.rate_hz = 1000.0});
   cc.condition("done", {{"c0", "done"}});
-  auto root = StateMachineBuilder().outcomes({"finished"}).add("all", cc.build(), {.transitions = {{"done", "finished"}}}).build();
+  auto root = StateMachineBuilder()
+                  .outcomes({"finished"})
+                  .add("all", cc.build(), {.transitions = {{"done", "finished"}}})
+                  .build();
   Behavior b(std::move(root), {.name = "concurrency"});
   Recording rec;
   b.add_observer(rec);
@@ -129,9 +133,8 @@ void CoreConcurrencyTick(benchmark::State& state) {
     now += std::chrono::milliseconds(1);  // every child is due on every tick
     b.tick(now);
   }
-  state.counters["ns_per_tick"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate |
-                                                                    benchmark::Counter::kInvert);
+  state.counters["ns_per_tick"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(CoreConcurrencyTick)->Arg(100);
 

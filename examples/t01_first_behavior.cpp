@@ -20,8 +20,11 @@ public:
     return {.description = "Drives towards a target and reports the position reached.",
             .outcomes = {"arrived"},
             .output_keys = {{"position", "metres driven"}},
-            .parameters = {{.name = "distance", .type = ParamType::number, .default_value = 5.0,
-                            .doc = "metres to drive", .min = 0.0}}};
+            .parameters = {{.name = "distance",
+                            .type = ParamType::number,
+                            .default_value = 5.0,
+                            .doc = "metres to drive",
+                            .min = 0.0}}};
   }
   void on_enter(Context&) override { driven_ = 0; }
   Outcome execute(Context& ctx) override {
@@ -65,8 +68,8 @@ public:
         }
         break;
       case EventKind::outcome_requested:
-        std::printf("%6.2fs  request  %s wants '%s', which requires autonomy above '%s': the operator confirms\n",
-                    t, std::string(e.path).c_str(), std::string(e.outcome_name).c_str(),
+        std::printf("%6.2fs  request  %s wants '%s', which requires autonomy above '%s': the operator confirms\n", t,
+                    std::string(e.path).c_str(), std::string(e.outcome_name).c_str(),
                     std::string(to_string(e.autonomy)).c_str());
         behavior_.submit({.id = ++ids_, .action = command::Confirm{std::string(e.path), std::string(e.outcome_name)}});
         break;

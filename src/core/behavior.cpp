@@ -93,11 +93,14 @@ void Behavior::bind(Container& container, Container* /*parent*/) {
 }
 
 void Behavior::set_initial_autonomy(Autonomy level) {
-  if (status_ != BehaviorStatus::idle) throw LogicError("behavior '" + name_ + "' runs: change its autonomy by command");
+  if (status_ != BehaviorStatus::idle)
+    throw LogicError("behavior '" + name_ + "' runs: change its autonomy by command");
   autonomy_ = level;
 }
 
-void Behavior::add_observer(Observer& observer) { observers_.push_back(&observer); }
+void Behavior::add_observer(Observer& observer) {
+  observers_.push_back(&observer);
+}
 
 void Behavior::remove_observer(const Observer& observer) {
   observers_.erase(std::remove(observers_.begin(), observers_.end(), &observer), observers_.end());

@@ -1,8 +1,8 @@
 #include "tandem/core/builder.hpp"
 
 #include <algorithm>
-#include <unordered_set>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace tandem {
 

@@ -182,8 +182,8 @@ Outcome Concurrency::run(TickContext& tc) {
   if (all_finished) {
     std::string finished;
     for (std::size_t i = 0; i < children_.size(); ++i) {
-      finished += (finished.empty() ? "" : ", ") + children_[i]->name() + ": " +
-                  children_[i]->outcomes()[results_[i].index()];
+      finished +=
+          (finished.empty() ? "" : ", ") + children_[i]->name() + ": " + children_[i]->outcomes()[results_[i].index()];
     }
     throw RuntimeError(path(), "every child finished (" + finished +
                                    ") but no outcome condition matches: add a condition for this case");
@@ -206,7 +206,9 @@ void Concurrency::exit(TickContext& tc) {
   Container::exit(tc);
 }
 
-void Concurrency::reset_runtime() noexcept { std::fill(results_.begin(), results_.end(), Outcome::none()); }
+void Concurrency::reset_runtime() noexcept {
+  std::fill(results_.begin(), results_.end(), Outcome::none());
+}
 
 Time Concurrency::schedule() const noexcept {
   Time t = Time::max();

@@ -4,9 +4,15 @@
 
 namespace tandem {
 
-const std::string& Context::path() const noexcept { return leaf_->path(); }
-Time Context::now() const noexcept { return behavior_->now(); }
-const Parameters& Context::parameters() const noexcept { return leaf_->parameters(); }
+const std::string& Context::path() const noexcept {
+  return leaf_->path();
+}
+Time Context::now() const noexcept {
+  return behavior_->now();
+}
+const Parameters& Context::parameters() const noexcept {
+  return leaf_->parameters();
+}
 
 const Value* Context::find(std::string_view key) const {
   const Leaf::Binding* b = leaf_->binding(key);
@@ -43,7 +49,9 @@ Outcome Context::outcome(std::string_view name) const {
   throw LogicError(path(), "has no outcome '" + std::string(name) + "'");
 }
 
-void Context::log(Severity severity, std::string_view message) const { behavior_->log(severity, path(), message); }
+void Context::log(Severity severity, std::string_view message) const {
+  behavior_->log(severity, path(), message);
+}
 
 void Context::request_input(const Value& request) const {
   leaf_->set_input_request(request);
@@ -56,6 +64,8 @@ void Context::request_input(const Value& request) const {
   behavior_->emit(e);
 }
 
-std::optional<Value> Context::take_answer() const { return leaf_->take_answer(); }
+std::optional<Value> Context::take_answer() const {
+  return leaf_->take_answer();
+}
 
 }  // namespace tandem

@@ -69,7 +69,8 @@ void validate_spec(std::string_view implementation, const StateSpec& spec) {
   if (spec.outcome_index(preempted_outcome)) {
     throw LogicError(where + " declares the outcome 'preempted', which is reserved for preemption: rename it");
   }
-  check_names(implementation, "input key", spec.input_keys, [](const KeySpec& k) -> std::string_view { return k.name; });
+  check_names(implementation, "input key", spec.input_keys,
+              [](const KeySpec& k) -> std::string_view { return k.name; });
   check_names(implementation, "output key", spec.output_keys,
               [](const KeySpec& k) -> std::string_view { return k.name; });
   check_names(implementation, "parameter", spec.parameters,
@@ -104,7 +105,8 @@ std::optional<std::string> parameter_mismatch(const ParameterSpec& param, const 
       }
       return limits(value.get<double>());
     case ParamType::boolean:
-      if (!value.is_boolean()) return std::string("expects true or false, got ") + type_name(value) + " " + value.dump();
+      if (!value.is_boolean())
+        return std::string("expects true or false, got ") + type_name(value) + " " + value.dump();
       return std::nullopt;
     case ParamType::text:
       if (!value.is_string()) return std::string("expects a text, got ") + type_name(value) + " " + value.dump();

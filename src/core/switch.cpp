@@ -20,7 +20,9 @@ private:
 
 namespace {
 
-bool same_parameters(const Leaf& a, const Leaf& b) { return a.parameters().items() == b.parameters().items(); }
+bool same_parameters(const Leaf& a, const Leaf& b) {
+  return a.parameters().items() == b.parameters().items();
+}
 
 }  // namespace
 
@@ -35,8 +37,7 @@ void SwitchProcedure::leaves(Node& n, std::vector<Leaf*>& out) {
 
 bool SwitchProcedure::same_structure(const Node& a, const Node& b, std::string& where) {
   where = a.path();
-  if (a.kind() != b.kind() || a.name() != b.name() || a.outcomes() != b.outcomes() ||
-      a.remapping() != b.remapping()) {
+  if (a.kind() != b.kind() || a.name() != b.name() || a.outcomes() != b.outcomes() || a.remapping() != b.remapping()) {
     return false;
   }
   for (std::size_t o = 0; o < a.outcomes().size(); ++o) {
@@ -98,16 +99,16 @@ std::optional<SwitchRefusal> SwitchProcedure::check(const Behavior& running, con
     }
     if (m->kind() != n->kind()) {
       return SwitchRefusal{"active_path", n->path(),
-                           "the active '" + n->path() + "' is a " + std::string(to_string(n->kind())) +
-                               " but a " + std::string(to_string(m->kind())) + " in the new version"};
+                           "the active '" + n->path() + "' is a " + std::string(to_string(n->kind())) + " but a " +
+                               std::string(to_string(m->kind())) + " in the new version"};
     }
     if (!n->is_container()) {
       const auto& a = static_cast<const Leaf&>(*n);
       const auto& b = static_cast<const Leaf&>(*m);
       if (a.implementation().name != b.implementation().name) {
         return SwitchRefusal{"active_path", n->path(),
-                             "the active state '" + n->path() + "' runs '" + a.implementation().name +
-                                 "' but is '" + b.implementation().name + "' in the new version"};
+                             "the active state '" + n->path() + "' runs '" + a.implementation().name + "' but is '" +
+                                 b.implementation().name + "' in the new version"};
       }
       if (!same_parameters(a, b)) {
         return SwitchRefusal{"active_path", n->path(),

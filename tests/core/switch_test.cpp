@@ -41,9 +41,9 @@ public:
 };
 
 struct Version {
-  bool extra = false;           // B' adds "report" after "work"
-  int needed = 5;               // parameter of the running state
-  bool rename_work = false;     // B' drops the active state
+  bool extra = false;        // B' adds "report" after "work"
+  int needed = 5;            // parameter of the running state
+  bool rename_work = false;  // B' drops the active state
   bool new_key_without_default = false;
   bool failing_new_state = false;
 };
@@ -111,7 +111,8 @@ TEST_F(SwitchTest, LockedStateMovesIntoNewVersionAndKeepsItsWork) {
   next->submit({.id = 2, .action = command::Unlock{}});
   EXPECT_EQ(run(*next, clock), BehaviorStatus::finished);
   // ...and the transition now leads to the state added by the switch.
-  EXPECT_EQ(*log, (CallLog{"on_start Report", "on_enter Report", "execute Report", "on_exit Report", "on_stop Report"}));
+  EXPECT_EQ(*log,
+            (CallLog{"on_start Report", "on_enter Report", "execute Report", "on_exit Report", "on_stop Report"}));
   EXPECT_EQ(logs().back(), "/work stop");
 }
 

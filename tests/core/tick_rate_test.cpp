@@ -12,7 +12,7 @@ namespace {
 
 /// A clock that records every sleep of the run loop.
 class CountingClock final : public Clock {
- public:
+public:
   [[nodiscard]] Time now() const override { return now_; }
   void sleep_until(Time t) override {
     sleeps.push_back(t);
@@ -20,7 +20,7 @@ class CountingClock final : public Clock {
   }
   std::vector<Time> sleeps;
 
- private:
+private:
   Time now_{};
 };
 

@@ -70,7 +70,7 @@ inline Recorded record(const Event& e) {
 }
 
 class Recorder final : public Observer {
- public:
+public:
   void on_event(const Event& e) override { events.push_back(record(e)); }
   [[nodiscard]] std::vector<Recorded> of(EventKind kind) const {
     std::vector<Recorded> out;
@@ -134,11 +134,11 @@ using CallLog = std::vector<std::string>;
 /// Writes every event into a call log as "event <describe()>", so that lifecycle calls and events
 /// can be compared as one sequence.
 class Interleave final : public Observer {
- public:
+public:
   explicit Interleave(std::shared_ptr<CallLog> log) : log_(std::move(log)) {}
   void on_event(const Event& e) override { log_->push_back("event " + describe(record(e))); }
 
- private:
+private:
   std::shared_ptr<CallLog> log_;
 };
 
@@ -150,7 +150,7 @@ class Interleave final : public Observer {
 /// A state whose execute returns a scripted sequence of outcome names ("" = nothing this tick);
 /// after the script it returns its last entry forever. Records every lifecycle call in `log`.
 class Scripted final : public State {
- public:
+public:
   Scripted(std::string label, std::shared_ptr<CallLog> log, std::vector<std::string> script)
       : label_(std::move(label)), log_(std::move(log)), script_(script.begin(), script.end()) {}
 
@@ -188,7 +188,7 @@ class Scripted final : public State {
   void on_pause(Context&) override { log_->push_back("on_pause " + label_); }
   void on_resume(Context&) override { log_->push_back("on_resume " + label_); }
 
- private:
+private:
   std::string label_;
   std::shared_ptr<CallLog> log_;
   std::deque<std::string> script_;
@@ -204,7 +204,7 @@ struct Hooks {
 /// A state with a free declaration (keys, parameters) whose callbacks run the given hooks. It logs
 /// its lifecycle calls in `log` exactly like Scripted, before running the hook.
 class Probe final : public State {
- public:
+public:
   Probe(std::string label, std::shared_ptr<CallLog> log, Hooks hooks)
       : label_(std::move(label)), log_(std::move(log)), hooks_(std::move(hooks)) {}
 
@@ -230,7 +230,7 @@ class Probe final : public State {
   void on_pause(Context& ctx) override { call("on_pause", hooks_.on_pause, ctx); }
   void on_resume(Context& ctx) override { call("on_resume", hooks_.on_resume, ctx); }
 
- private:
+private:
   void call(const char* what, const std::function<void(Context&)>& hook, Context& ctx) {
     log_->push_back(std::string(what) + " " + label_);
     if (hook) hook(ctx);
@@ -249,7 +249,7 @@ inline BehaviorStatus run_sim(Behavior& b, SimulatedClock& clock, Duration limit
 /// recorder outlives the behavior. `tick()` ticks at the current time and then advances the clock
 /// by one period of the default rate (100 ms), so every 10 Hz state is due at every tick.
 class Harness {
- public:
+public:
   static constexpr Duration step = std::chrono::milliseconds(100);
 
   std::shared_ptr<CallLog> log = std::make_shared<CallLog>();
@@ -314,7 +314,7 @@ class Harness {
     return out;
   }
 
- private:
+private:
   CommandId next_id_ = 1;
 };
 

@@ -13,21 +13,41 @@
 
 namespace tandem::command {
 
-struct SetAutonomy { Autonomy level = Autonomy::off; };
+struct SetAutonomy {
+  Autonomy level = Autonomy::off;
+};
 /// Confirms a pending outcome request. When `outcome` is given it must still be the requested
 /// one: a request that changed while the confirmation travelled is not confirmed blindly.
-struct Confirm { std::string path; std::string outcome; };
+struct Confirm {
+  std::string path;
+  std::string outcome;
+};
 /// Takes `outcome` of the active state at `path` at once, bypassing the autonomy gate.
-struct Force { std::string outcome; std::string path; };
-struct Lock { std::string path; };
-struct Unlock { std::string path; };
+struct Force {
+  std::string outcome;
+  std::string path;
+};
+struct Lock {
+  std::string path;
+};
+struct Unlock {
+  std::string path;
+};
 struct Pause {};
 struct Resume {};
-struct Repeat { std::string path; };
+struct Repeat {
+  std::string path;
+};
 struct Preempt {};
-struct SetBreakpoint { std::string path; bool enabled = true; };
+struct SetBreakpoint {
+  std::string path;
+  bool enabled = true;
+};
 /// Answers an operator input request of the input state at `path`.
-struct AnswerInput { std::string path; Value value; };
+struct AnswerInput {
+  std::string path;
+  Value value;
+};
 
 }  // namespace tandem::command
 
@@ -35,9 +55,8 @@ namespace tandem {
 
 struct Command {
   CommandId id = 0;
-  std::variant<command::SetAutonomy, command::Confirm, command::Force, command::Lock, command::Unlock,
-               command::Pause, command::Resume, command::Repeat, command::Preempt, command::SetBreakpoint,
-               command::AnswerInput>
+  std::variant<command::SetAutonomy, command::Confirm, command::Force, command::Lock, command::Unlock, command::Pause,
+               command::Resume, command::Repeat, command::Preempt, command::SetBreakpoint, command::AnswerInput>
       action;
 };
 

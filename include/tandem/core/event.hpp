@@ -45,18 +45,18 @@ enum class EventKind : std::uint8_t {
   locked,
   unlocked,
   autonomy_changed,
-  feedback,           ///< command: the command's id; accepted; message: the reason when refused
-  log,                ///< severity, message
-  input_requested,    ///< an input state asks the operator for data; data: the request
+  feedback,         ///< command: the command's id; accepted; message: the reason when refused
+  log,              ///< severity, message
+  input_requested,  ///< an input state asks the operator for data; data: the request
 };
 [[nodiscard]] std::string_view to_string(EventKind kind) noexcept;
 
 struct Event {
   EventKind kind{};
   Time time{};
-  StateId state = 0;          ///< 0 when the event concerns no state
-  std::string_view path;      ///< the state's path, "" when none
-  int outcome = -1;           ///< outcome index, -1 when none
+  StateId state = 0;      ///< 0 when the event concerns no state
+  std::string_view path;  ///< the state's path, "" when none
+  int outcome = -1;       ///< outcome index, -1 when none
   std::string_view outcome_name;
   Autonomy autonomy = Autonomy::off;  ///< autonomy_changed: the new level; outcome_requested: the required level
   CommandId command = 0;

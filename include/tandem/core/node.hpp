@@ -105,22 +105,21 @@ public:
   virtual void active_children(std::vector<Node*>& out) const = 0;
 
   // Build-time configuration (used by the builders).
-  void configure(std::string name, std::vector<std::optional<Autonomy>> autonomy, Remapping remapping,
-                 Duration period);
+  void configure(std::string name, std::vector<std::optional<Autonomy>> autonomy, Remapping remapping, Duration period);
   void assign_path(Container* parent, std::string path);
 
 protected:
   explicit Node(NodeKind kind) noexcept : kind_(kind) {}
 
-  virtual void enter(TickContext& tc) = 0;   ///< on_enter (leaf) / activate children (container)
+  virtual void enter(TickContext& tc) = 0;                 ///< on_enter (leaf) / activate children (container)
   [[nodiscard]] virtual Outcome run(TickContext& tc) = 0;  ///< execute (leaf) / tick children (container)
-  virtual void exit(TickContext& tc) = 0;    ///< on_exit (leaf) / leave running children (container)
+  virtual void exit(TickContext& tc) = 0;                  ///< on_exit (leaf) / leave running children (container)
   /// on_pause/on_resume when `edge` (the first suspension or the last release); containers pass
   /// every suspension on to their active children, which count it themselves.
   virtual void pause_hook(Behavior& behavior, bool pause, bool edge) = 0;
-  virtual void reset_runtime() noexcept {}   ///< forget run-time status when the node is left
+  virtual void reset_runtime() noexcept {}                            ///< forget run-time status when the node is left
   [[nodiscard]] virtual bool scheduled(Time now) const noexcept = 0;  ///< leaves: rate; containers: true
-  [[nodiscard]] virtual Time schedule() const noexcept = 0;  ///< when the node's own work is due
+  [[nodiscard]] virtual Time schedule() const noexcept = 0;           ///< when the node's own work is due
 
   void emit(TickContext& tc, EventKind kind, Outcome outcome = {}) const;
   [[nodiscard]] bool gate_blocks(const TickContext& tc, Outcome outcome) const noexcept;
@@ -228,12 +227,8 @@ struct ContainerInterface {
 class Container : public Node {
 public:
   [[nodiscard]] const std::vector<std::string>& outcomes() const noexcept override { return interface_.outcomes; }
-  [[nodiscard]] const std::vector<std::string>& input_keys() const noexcept override {
-    return interface_.input_keys;
-  }
-  [[nodiscard]] const std::vector<std::string>& output_keys() const noexcept override {
-    return interface_.output_keys;
-  }
+  [[nodiscard]] const std::vector<std::string>& input_keys() const noexcept override { return interface_.input_keys; }
+  [[nodiscard]] const std::vector<std::string>& output_keys() const noexcept override { return interface_.output_keys; }
   [[nodiscard]] const ContainerInterface& interface() const noexcept { return interface_; }
 
   [[nodiscard]] std::size_t size() const noexcept { return children_.size(); }
@@ -273,7 +268,8 @@ struct Target {
 class StateMachine : public Container {
 public:
   StateMachine(ContainerInterface interface, std::vector<std::unique_ptr<Node>> children,
-               std::vector<std::vector<Target>> transitions, std::size_t initial, NodeKind kind = NodeKind::state_machine);
+               std::vector<std::vector<Target>> transitions, std::size_t initial,
+               NodeKind kind = NodeKind::state_machine);
 
   [[nodiscard]] std::size_t initial() const noexcept { return initial_; }
   [[nodiscard]] const Target& target(std::size_t child, std::size_t outcome) const noexcept {

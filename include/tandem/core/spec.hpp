@@ -25,9 +25,9 @@ struct ParameterSpec {
   ParamType type = ParamType::any;
   std::optional<Value> default_value{};  ///< none: the instantiation must give a value
   std::string doc{};
-  std::optional<double> min{};           ///< number / integer only
+  std::optional<double> min{};  ///< number / integer only
   std::optional<double> max{};
-  std::vector<std::string> options{};    ///< enumeration only
+  std::vector<std::string> options{};  ///< enumeration only
 };
 
 struct KeySpec {
