@@ -13,6 +13,7 @@ packages=(
   libcli11-dev
   libfmt-dev
   liblua5.4-dev
+  chromium  # the UI's end-to-end tests drive it headless with playwright-core (scripts/ui.sh)
 )
 
 missing=()
@@ -29,4 +30,12 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "setup: all packages present"
+fi
+
+# The browser UI (ui/, scripts/ui.sh) builds with the machine's Node.js and npm: Vite 8 needs
+# Node.js >= 20.19 and npm >= 11 (Debian 12's own nodejs is 18, too old for it).
+if command -v node >/dev/null && command -v npm >/dev/null; then
+  echo "setup: node $(node --version), npm $(npm --version) for the UI"
+else
+  echo "setup: warning: no node/npm: the UI (scripts/ui.sh) needs Node.js >= 20.19 and npm >= 11" >&2
 fi
