@@ -88,8 +88,10 @@ int run_onboard(const OnboardArgs& args, const Shared& shared) {
     int sig = 0;
     sigwait(&set, &sig);
     std::cerr << "tandem onboard: stopping\n";
+    // In this order on the tick thread: the preempt is queued, the loop told to end, and the tick
+    // of that same iteration preempts the behavior before the loop returns.
     robot->executive().submit({.id = 0, .action = command::Preempt{}});
-    robot->stop();
+    robot->executive().post([&robot](const Behavior*) { robot->stop(); });
   });
   robot->run();
   // Wake the signal thread if the loop ended for another reason.

@@ -36,6 +36,10 @@ constexpr int refused = 1, unreachable = 3, silent = 4;
 class Session {
 public:
   explicit Session(const OpArgs& args) : args_(args) {}
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  /// The client's callbacks use the members below: no callback may run once they are gone.
+  ~Session() { stop(); }
 
   /// Connects and waits for the welcome; prints why not and returns false on failure.
   bool connect() {
@@ -89,9 +93,10 @@ public:
 
   /// Sends a command and waits for its feedback; prints it; returns the exit code.
   int command(link::Message message, const std::string& what) {
-    std::promise<link::CommandFeedback> done;
-    auto answer = done.get_future();
-    client_->send(std::move(message), [&done](const link::CommandFeedback& f) { done.set_value(f); });
+    // Shared with the handler: the feedback may still come after this gave up waiting.
+    auto done = std::make_shared<std::promise<link::CommandFeedback>>();
+    auto answer = done->get_future();
+    client_->send(std::move(message), [done](const link::CommandFeedback& f) { done->set_value(f); });
     if (answer.wait_for(timeout()) != std::future_status::ready) {
       std::cerr << what << ": no feedback within " << args_.timeout << " s (the command may still apply)\n";
       return silent;
@@ -116,7 +121,6 @@ public:
     }
     if (command(link::StructureRequest{}, "structure") != 0) return std::nullopt;
     const std::lock_guard lock(mutex_);
-    if (structure_) index_paths(structure_->document["root"], "/");
     return structure_;
   }
 
@@ -130,7 +134,9 @@ public:
     const auto it = paths_.find(id);
     return it == paths_.end() ? "#" + std::to_string(id) : it->second;
   }
-  void stop() { client_->stop(); }
+  void stop() {
+    if (client_) client_->stop();
+  }
 
 private:
   void index_paths(const Value& container, const std::string& path) {
@@ -145,8 +151,15 @@ private:
 
   void on_message(link::Message m) {
     if (auto* s = std::get_if<link::Structure>(&m)) {
-      const std::lock_guard lock(mutex_);
-      structure_ = *s;
+      std::vector<link::Message> held;
+      {
+        const std::lock_guard lock(mutex_);
+        structure_ = *s;
+        index_paths(structure_->document["root"], "/");
+        held.swap(held_);
+        awaiting_structure_ = false;
+      }
+      for (const auto& h : held) print(h);
       return;
     }
     if (!printing_) {
@@ -157,6 +170,36 @@ private:
       return;
     }
     if (std::holds_alternative<link::CommandFeedback>(m)) return;
+    {
+      // A new version's paths come with its structure: hold the events until it is here.
+      const std::lock_guard lock(mutex_);
+      if (awaiting_structure_) {
+        held_.push_back(std::move(m));
+        return;
+      }
+    }
+    print(m);
+    if (const auto* s = std::get_if<link::Status>(&m);
+        s && (s->kind == link::StatusKind::started || s->kind == link::StatusKind::switched)) {
+      {
+        const std::lock_guard lock(mutex_);
+        awaiting_structure_ = true;
+      }
+      client_->send(link::StructureRequest{}, [this](const link::CommandFeedback& f) {
+        if (f.accepted) return;
+        std::vector<link::Message> held;
+        {
+          const std::lock_guard lock(mutex_);
+          held.swap(held_);
+          awaiting_structure_ = false;
+        }
+        for (const auto& h : held) print(h);
+      });
+    }
+  }
+
+  /// One line per message, with state paths.
+  void print(const link::Message& m) {
     if (args_.json) {
       std::cout << link::to_json(m).dump() << std::endl;
       return;
@@ -204,6 +247,8 @@ private:
   mutable std::mutex mutex_;
   std::optional<link::Structure> structure_;
   std::map<StateId, std::string> paths_;
+  bool awaiting_structure_ = false;  ///< watch: a structure was asked for; events wait for it
+  std::vector<link::Message> held_;
   std::atomic<bool> printing_{false};
 };
 
@@ -224,6 +269,13 @@ std::optional<model::Document> load(const std::string& file) {
 }
 
 int run_op(const std::string& verb, const OpArgs& args) {
+  // watch ends on SIGINT or SIGTERM: blocked before the client's thread starts, so that it
+  // inherits the mask and the signal reaches sigwait below.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  if (verb == "watch") pthread_sigmask(SIG_BLOCK, &set, nullptr);
   Session session(args);
   if (!session.connect()) return unreachable;
   int code = 0;
@@ -238,11 +290,6 @@ int run_op(const std::string& verb, const OpArgs& args) {
     (void)session.structure();
     session.print_events(true);
     code = session.command(link::Attach{}, "attach");
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set, nullptr);
     int sig = 0;
     sigwait(&set, &sig);
   } else if (verb == "start") {

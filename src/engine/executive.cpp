@@ -20,11 +20,11 @@ std::string_view to_string(Status status) noexcept {
 
 /// Forwards the events of whichever behavior runs to the executive's listeners.
 class Executive::Relay final : public Observer {
- public:
+public:
   explicit Relay(Executive& e) : e_(e) {}
   void on_event(const Event& event) override { e_.on_behavior_event(event); }
 
- private:
+private:
   Executive& e_;
 };
 
@@ -84,13 +84,22 @@ void Executive::worker_loop() {
   }
 }
 
+void Executive::heard() {
+  last_heard_ = clock_.now();
+  if (link_lost_) {
+    link_lost_ = false;
+    if (behavior_) behavior_->log(Severity::info, "", "operator link restored");
+  }
+}
+
 void Executive::heard_operator() {
-  enqueue([this] {
-    last_heard_ = clock_.now();
-    if (link_lost_) {
-      link_lost_ = false;
-      if (behavior_) behavior_->log(Severity::info, "", "operator link restored");
-    }
+  enqueue([this] { heard(); });
+}
+
+void Executive::set_operator_connected(bool connected) {
+  enqueue([this, connected] {
+    operator_connected_ = connected;
+    heard();
   });
 }
 
@@ -249,7 +258,7 @@ void Executive::beat() {
 }
 
 void Executive::check_link() {
-  if (link_lost_ || clock_.now() - last_heard_ < options_.link_loss.timeout) return;
+  if (operator_connected_ || link_lost_ || clock_.now() - last_heard_ < options_.link_loss.timeout) return;
   link_lost_ = true;
   if (!behavior_ || !behavior_->running()) return;
   const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(options_.link_loss.timeout).count();
@@ -269,7 +278,7 @@ void Executive::check_link() {
 Time Executive::wake_time() const {
   Time t = next_beat_;
   if (behavior_ && behavior_->running()) t = std::min(t, behavior_->next_due());
-  if (!link_lost_) t = std::min(t, last_heard_ + options_.link_loss.timeout);
+  if (!link_lost_ && !operator_connected_) t = std::min(t, last_heard_ + options_.link_loss.timeout);
   return t;
 }
 
@@ -303,6 +312,10 @@ void Executive::run() {
 
 void Executive::run_in_thread() {
   loop_ = std::thread([this] { run(); });
+}
+
+void Executive::join() {
+  if (loop_.joinable() && loop_.get_id() != std::this_thread::get_id()) loop_.join();
 }
 
 void Executive::stop() {

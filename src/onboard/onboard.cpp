@@ -51,7 +51,7 @@ std::vector<std::pair<std::string, Value>> pairs_of(const Value& object) {
 
 /// Everything the executive reports, turned into link messages (on the tick thread).
 class Onboard::Relay final : public engine::Listener {
- public:
+public:
   explicit Relay(Onboard& o) : o_(o) {}
 
   void on_event(const Event& e) override {
@@ -115,7 +115,7 @@ class Onboard::Relay final : public engine::Listener {
     o_.server_->broadcast(link::Heartbeat{h.running ? h.behavior_id : 0, link::checksum_of(h.active), h.autonomy});
   }
 
- private:
+private:
   Onboard& o_;
 };
 
@@ -130,15 +130,24 @@ Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Op
   for (const auto& name : library_.names()) hashes_[name] = model::document_hash(*library_.find(name));
   executive_.add_listener(*relay_);
   link::ServerCallbacks callbacks;
-  // The server logs sessions opening and closing itself (on_log).
-  callbacks.on_open = [this](const link::SessionInfo&) { executive_.heard_operator(); };
+  // The server logs sessions opening and closing itself (on_log). While an operator's session is
+  // open the link is alive, however quiet the operator; observers command nothing and do not count.
+  // The callbacks run on the server's one io thread, in order.
+  callbacks.on_open = [this](const link::SessionInfo& s) {
+    if (s.role >= link::Role::operator_ && operators_++ == 0) executive_.set_operator_connected(true);
+  };
+  callbacks.on_close = [this](const link::SessionInfo& s, const std::string&) {
+    if (s.role >= link::Role::operator_ && --operators_ == 0) executive_.set_operator_connected(false);
+  };
   callbacks.on_message = [this](const link::SessionInfo& s, link::Message m) { on_message(s, std::move(m)); };
   callbacks.on_log = [this](Severity severity, const std::string& text) { log(severity, text); };
   server_ = std::make_unique<link::WebSocketServer>(options_.server, std::move(callbacks));
 }
 
 Onboard::~Onboard() {
+  // The tick thread sends through the server: it ends before the server does.
   executive_.stop();
+  executive_.join();
   if (server_) server_->stop();
 }
 
@@ -175,7 +184,7 @@ void Onboard::accept(SessionId session, CommandId command) {
 }
 
 void Onboard::on_message(const link::SessionInfo& session, link::Message message) {
-  executive_.heard_operator();
+  if (session.role >= link::Role::operator_) executive_.heard_operator();
   const auto id = link::command_id_of(message).value_or(0);
   if (auto command = link::command_of(message)) {
     {

@@ -45,7 +45,7 @@ struct Heartbeat {
 
 /// Receives everything the executive reports, on the tick thread; must not block.
 class Listener {
- public:
+public:
   virtual ~Listener() = default;
   virtual void on_event(const Event& /*event*/) {}
   virtual void on_status(const StatusReport& /*report*/) {}
@@ -92,7 +92,7 @@ struct Snapshot {
 };
 
 class Executive {
- public:
+public:
   explicit Executive(Clock& clock, Options options = {});
   Executive(const Executive&) = delete;
   Executive& operator=(const Executive&) = delete;
@@ -116,17 +116,24 @@ class Executive {
   [[nodiscard]] std::future<Snapshot> snapshot();
   /// Any message from an operator resets the link-loss timer.
   void heard_operator();
+  /// Whether an operator's connection is open: while one is, the link is not lost however quiet
+  /// the operator is (the transport closes a connection that stops answering). The link-loss timer
+  /// starts again when the last one closes.
+  void set_operator_connected(bool connected);
 
   /// The tick loop on the calling thread, until stop(). Waits for the next due state, a command, or
   /// the next heartbeat; with a simulated clock, sleeping advances simulated time instead.
   void run();
   /// Starts run() on a thread of its own.
   void run_in_thread();
+  /// Asks the loop to end; it ends after the iteration under way. Returns at once.
   void stop();
+  /// Waits until the loop started by run_in_thread() has ended (after stop()).
+  void join();
   /// One iteration of the loop without waiting: tests drive the executive with this.
   void spin_once();
 
- private:
+private:
   using Task = std::function<void()>;
   void enqueue(Task task);
   void enqueue_work(Task task);
@@ -136,6 +143,7 @@ class Executive {
   void report(Status status, std::string detail = {}, CommandId command = 0);
   void beat();
   void check_link();
+  void heard();
   void on_behavior_event(const Event& e);
   [[nodiscard]] Time wake_time() const;
   [[nodiscard]] Snapshot take_snapshot() const;
@@ -153,6 +161,7 @@ class Executive {
   Time next_beat_{};
   Time last_heard_{};
   bool link_lost_ = false;
+  bool operator_connected_ = false;
   bool switch_pending_ = false;
 
   mutable std::mutex mutex_;

@@ -34,7 +34,7 @@ struct Options {
 };
 
 class Onboard {
- public:
+public:
   /// Loads the library and starts listening; throws tandem::Error when the address cannot be bound.
   Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Options options);
   Onboard(const Onboard&) = delete;
@@ -51,7 +51,7 @@ class Onboard {
   void run_in_thread();
   void stop();
 
- private:
+private:
   struct Version {
     std::shared_ptr<const model::Document> document;
     std::string hash;
@@ -79,6 +79,7 @@ class Onboard {
   std::optional<Version> running_;
   std::map<CommandId, Version> pending_;    ///< starts and switches being prepared
   std::map<CommandId, SessionId> senders_;  ///< who sent which command, for its feedback
+  std::size_t operators_ = 0;               ///< open sessions of operators and supervisors (io thread)
 
   std::unique_ptr<link::WebSocketServer> server_;
 };

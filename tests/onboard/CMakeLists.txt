@@ -1,0 +1,15 @@
+file(GLOB ONBOARD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(ONBOARD_TESTS)
+  tandem_test(tandem-onboard-tests SOURCES ${ONBOARD_TESTS} LIBS tandem_onboard tandem_states LABELS onboard)
+  # The example documents are test data.
+  target_compile_definitions(tandem-onboard-tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # link/support/fault_proxy.hpp is built on Boost.Asio (header-only).
+  find_package(Boost 1.74 REQUIRED)
+  target_link_libraries(tandem-onboard-tests PRIVATE Boost::headers)
+endif()
+# With the tandem command built: the onboard and the operator as separate processes.
+if(TARGET tandem)
+  add_test(NAME onboard.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tandem>
+                                    ${PROJECT_SOURCE_DIR})
+  set_tests_properties(onboard.cli PROPERTIES LABELS onboard TIMEOUT 600)
+endif()

@@ -1,0 +1,215 @@
+#!/usr/bin/env bash
+# End to end with separate processes: `tandem onboard` serves a library in a temporary directory on
+# an ephemeral port; `tandem op` starts, watches, confirms, forces, locks, switches to a modified
+# copy of an example, reads userdata and is refused where its role says so; SIGTERM stops the
+# onboard cleanly. Every process started here is killed on exit, whatever happened.
+#
+#   cli_test.sh TANDEM_BINARY SOURCE_DIR
+set -u
+
+tandem=$1
+source_dir=$2
+work=$(mktemp -d "${TMPDIR:-/tmp}/tandem-cli-test.XXXXXX")
+pids=()
+
+cleanup() {
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null; done
+  wait 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+fail() {
+  echo "FAIL: $*"
+  for log in onboard.log watch.log; do
+    [ -s "$work/$log" ] && sed "s/^/  $log: /" "$work/$log" | tail -n 40
+  done
+  exit 1
+}
+
+# Polls a command for up to 20 s; true as soon as it succeeds.
+eventually() {
+  for _ in $(seq 200); do
+    "$@" >/dev/null 2>&1 && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+# ---- the robot's side ----------------------------------------------------------------------------
+
+supervisor=3f9a0c2e6b7d41e8a5c0f2d9e4b1a7c3
+operator=b8e1d4c7a2f5093e6d1c8b4a7f2e5d90
+observer=0c7d2e9f4a1b8c3d6e5f0a9b2c7d4e1f
+umask 077
+printf '%s supervisor Alice\n%s operator Bob\n%s observer Carol\n' "$supervisor" "$operator" "$observer" \
+  >"$work/tokens"
+for role in supervisor operator observer; do echo "${!role}" >"$work/$role.token"; done
+echo "ffffffffffffffffffffffffffffffff" >"$work/stranger.token"
+
+mkdir "$work/library" "$work/edits"
+cp "$source_dir"/examples/behaviors/*.yaml "$work/library/"
+cat >"$work/library/ask_then_hold.yaml" <<'EOF'
+format: 1
+name: Ask Then Hold
+description: Asks the operator, then holds until told otherwise.
+author: Tandem tests
+date: "2026-01-15"
+interface:
+  outcomes: [finished, aborted]
+userdata:
+  target: checkpoint 2
+root:
+  container: state_machine
+  initial: ask
+  states:
+    - name: ask
+      implementation: OperatorDecision
+      parameters:
+        outcomes: [proceed, abort]
+        suggestion: proceed
+      transitions: {proceed: hold, abort: aborted}
+      autonomy: {proceed: high}
+      rate: 20
+    - name: hold
+      implementation: Wait
+      parameters:
+        seconds: 100000
+      transitions: {done: finished}
+      rate: 20
+EOF
+
+"$tandem" onboard --port 0 --port-file "$work/port" --tokens "$work/tokens" --library "$work/library" \
+  --robot cli-robot >"$work/onboard.log" 2>&1 &
+onboard=$!
+pids+=("$onboard")
+eventually test -s "$work/port" || fail "the onboard wrote no port file"
+url="ws://127.0.0.1:$(cat "$work/port")/"
+
+# op ROLE ARGS...: runs tandem op with ROLE's token; its output in $out, its exit code in $code.
+op() {
+  local role=$1
+  shift
+  out=$("$tandem" op --connect "$url" --token-file "$work/$role.token" --timeout 20 "$@" 2>&1)
+  code=$?
+}
+# expect CODE ROLE ARGS...: runs op and checks the exit code.
+expect() {
+  local want=$1
+  shift
+  op "$@"
+  [ "$code" -eq "$want" ] || fail "tandem op $* exited $code, not $want: $out"
+}
+contains() { grep -qF -- "$1" <<<"$out" || fail "expected '$1' in: $out"; }
+status_shows() {
+  op observer status && grep -qF -- "$1" <<<"$out"
+}
+watch_shows() { grep -qF -- "$1" "$work/watch.log"; }
+
+# An observer watches everything from here on.
+"$tandem" op --connect "$url" --token-file "$work/observer.token" watch >"$work/watch.log" 2>&1 &
+watcher=$!
+pids+=("$watcher")
+
+# ---- who may connect, who may command ------------------------------------------------------------
+
+expect 3 stranger status
+contains "refused by the robot"
+expect 0 observer status
+contains "no behavior runs"
+expect 1 observer start "Ask Then Hold"
+contains "an observer commands nothing"
+expect 1 operator start "Ask Then Hold"
+contains "needs the supervisor role"
+expect 1 supervisor start "No Such Behavior"
+contains "send the whole document"
+
+# ---- start, the autonomy gate, confirm, userdata, force ------------------------------------------
+
+expect 0 supervisor start "Ask Then Hold" --autonomy high
+contains "accepted"
+eventually status_shows "active /ask" || fail "the behavior does not run: $out"
+op observer status
+contains "behavior 'Ask Then Hold'"
+contains "autonomy high"
+eventually watch_shows "request /ask" || fail "no outcome request in the watch"
+
+expect 1 observer confirm
+contains "an observer commands nothing"
+expect 0 operator confirm
+eventually status_shows "active /hold" || fail "the confirmation did not take the outcome: $out"
+eventually watch_shows "transition /ask outcome #0" || fail "the watch shows no transition"
+
+expect 0 operator userdata target
+contains '/hold target = "checkpoint 2"'
+expect 0 operator userdata target --state /
+contains '/ target = "checkpoint 2"'
+expect 1 operator userdata target --state /nowhere
+
+expect 0 operator pause
+eventually status_shows "paused" || fail "not paused: $out"
+expect 0 operator resume
+expect 0 operator repeat
+expect 0 operator autonomy low
+eventually status_shows "autonomy low" || fail "autonomy did not change: $out"
+expect 1 operator force no_such_outcome
+expect 0 operator force done --state /hold
+eventually watch_shows "status finished Ask Then Hold: finished" || fail "the behavior did not finish"
+
+# ---- lock and switch to a modified copy of an example --------------------------------------------
+
+expect 0 supervisor start "Hello World" -p pause=10
+eventually status_shows "active /wait" || fail "Hello World does not wait: $out"
+sed 's/text: Goodbye\./text: Goodbye from the new version./' "$source_dir/examples/behaviors/hello_world.yaml" \
+  >"$work/edits/hello_world.yaml"
+grep -q "Goodbye from the new version" "$work/edits/hello_world.yaml" || fail "the edit did not apply"
+
+expect 1 supervisor switch "$work/edits/hello_world.yaml"
+contains "[lock]"
+expect 1 operator lock /wait
+contains "needs the supervisor role"
+expect 0 supervisor lock /wait
+eventually status_shows "active /wait (locked)" || fail "not locked: $out"
+op observer status
+before=$(grep -o "id [0-9]*" <<<"$out")
+expect 1 operator switch "$work/edits/hello_world.yaml"
+contains "needs the supervisor role"
+expect 0 supervisor switch "$work/edits/hello_world.yaml"
+contains "sending a patch"
+contains "accepted"
+op observer status
+after=$(grep -o "id [0-9]*" <<<"$out")
+[ -n "$after" ] && [ "$before" != "$after" ] || fail "the behavior id did not change: $before -> $after"
+contains "active /wait (locked)"
+eventually watch_shows "status switched Hello World" || fail "the watch shows no switch"
+expect 0 supervisor unlock
+expect 0 operator force done
+eventually watch_shows "Goodbye from the new version." || fail "the new version's state did not run"
+eventually watch_shows "status finished Hello World: finished" || fail "Hello World did not finish"
+
+# ---- a whole document the robot does not have ----------------------------------------------------
+
+sed 's/^name: Hello World/name: Hello Again/' "$source_dir/examples/behaviors/hello_world.yaml" \
+  >"$work/edits/hello_again.yaml"
+expect 0 supervisor start --file "$work/edits/hello_again.yaml" -p pause=10
+eventually status_shows "behavior 'Hello Again'" || fail "the sent document does not run: $out"
+
+# ---- a clean stop --------------------------------------------------------------------------------
+
+kill -TERM "$onboard"
+for _ in $(seq 200); do
+  kill -0 "$onboard" 2>/dev/null || break
+  sleep 0.1
+done
+kill -0 "$onboard" 2>/dev/null && fail "the onboard did not stop on SIGTERM"
+wait "$onboard"
+stopped=$?
+[ "$stopped" -eq 0 ] || fail "the onboard exited $stopped after SIGTERM"
+grep -qF "stopping" "$work/onboard.log" || fail "the onboard did not say it stops"
+eventually watch_shows "status finished Hello Again: preempted" || fail "the running behavior was not preempted"
+"$tandem" op --connect "$url" --token-file "$work/observer.token" --timeout 1 status >/dev/null 2>&1
+code=$?
+[ "$code" -eq 3 ] || fail "tandem op reached a stopped onboard (exit $code)"
+
+kill -TERM "$watcher"
+echo "PASS"
