@@ -7,6 +7,13 @@ export default defineConfig({
     outDir: 'dist',
     chunkSizeWarningLimit: 2000,
     sourcemap: true,
+    rollupOptions: {
+      onwarn(warning, warn) {
+        // @xyflow/react marks itself "use client" for React Server Components; irrelevant here
+        if (warning.code === 'MODULE_LEVEL_DIRECTIVE') return;
+        warn(warning);
+      },
+    },
   },
   server: {
     // `npm run dev` talks to a station on its default port (tandem ocs --port 7460).

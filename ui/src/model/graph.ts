@@ -16,6 +16,8 @@ export interface OutcomePort {
   autonomy?: AutonomyLevel;
   /** where it leads: a sibling, a container outcome; undefined when unconnected */
   target?: string;
+  /** leads nowhere: no transition (state machine) or no condition waits for it (concurrency) */
+  unconnected: boolean;
 }
 
 export interface StateNodeData {
@@ -122,11 +124,14 @@ export function buildGraph(
     const iface = interfaceOf(s, resolver);
     const kind = kindOf(s);
     const type = kind === 'container' ? CONTAINER_LABEL[s.container!] : kind === 'behavior' ? s.behavior! : s.implementation ?? '?';
-    const outcomes: OutcomePort[] = iface.outcomes.map((o) => ({ name: o, autonomy: s.autonomy?.[o], target: s.transitions?.[o] }));
+    const waitedFor = (o: string) => (v.body.conditions ?? []).some((c) => c.when[s.name] === o);
+    const port = (o: string): OutcomePort => {
+      const target = s.transitions?.[o];
+      return { name: o, autonomy: s.autonomy?.[o], target, unconnected: concurrency ? !waitedFor(o) : !target };
+    };
+    const outcomes: OutcomePort[] = iface.outcomes.map(port);
     // outcomes named in transitions that the interface lacks stay visible (the checker flags them)
-    for (const o of Object.keys(s.transitions ?? {})) {
-      if (!iface.outcomes.includes(o)) outcomes.push({ name: o, autonomy: s.autonomy?.[o], target: s.transitions![o] });
-    }
+    for (const o of Object.keys(s.transitions ?? {})) if (!iface.outcomes.includes(o)) outcomes.push(port(o));
     const p = pathOf(path, s.name);
     const problems = byPath.get(p) ?? [];
     const position = s.position ?? defaultPosition(i);

@@ -2,7 +2,6 @@
 // layers along their transitions, each outcome a port on the bottom edge of its state so that
 // edges leave in the order the outcomes are drawn; container outcomes at the bottom.
 
-import ELK from 'elkjs/lib/elk.bundled.js';
 import type { ElkExtendedEdge, ElkNode, ElkPort } from 'elkjs/lib/elk-api';
 import type { CanvasEdge, CanvasNode } from './graph';
 import { INITIAL_ID, outcomeSize, stateSize } from './graph';
@@ -16,8 +15,11 @@ export function setLayoutEngine(engine: Engine) {
   elk = engine;
 }
 
-function engine(): Engine {
-  elk ??= new ELK();
+async function engine(): Promise<Engine> {
+  if (!elk) {
+    const { default: ELK } = await import('elkjs/lib/elk.bundled.js');
+    elk = new ELK();
+  }
   return elk;
 }
 
@@ -90,7 +92,7 @@ export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], opti
     children,
     edges: elkEdges,
   };
-  const out = await engine().layout(graph);
+  const out = await (await engine()).layout(graph);
   const positions: Record<string, Position> = {};
   let width = 0;
   let height = 0;

@@ -1,0 +1,356 @@
+// One container of a behavior on a React Flow canvas. In edit mode: drag states, drag an outcome's
+// handle onto a state or a container outcome to connect it (onto a container outcome inside a
+// concurrency container: a new condition), drag the initial marker to choose the initial state,
+// drop states from the library, delete with the Delete key, double-click a container to open it.
+// In run mode the same graph shows the active states, requests and locks, and a click on an
+// outcome of an active state confirms or forces it.
+//
+// Elements without a position are laid out automatically (elkjs) for display only; the layout
+// button writes positions into the document (one undoable step).
+
+import { useCallback, useEffect, useMemo, useRef, useState } from 'react';
+import {
+  Background,
+  Controls,
+  MarkerType,
+  MiniMap,
+  ReactFlow,
+  applyNodeChanges,
+  useReactFlow,
+  type Connection,
+  type Edge,
+  type Node,
+  type NodeChange,
+} from '@xyflow/react';
+import { buildGraph, INITIAL_ID, type CanvasNode } from '../../model/graph';
+import { layoutGraph } from '../../model/layout';
+import type { ContainerPath } from '../../model/document';
+import type { Resolver } from '../../model/interface';
+import type { BehaviorDocument, Diagnostic, Position } from '../../model/types';
+import { CanvasContext, nodeTypes, type CanvasContextValue, type StateOverlay } from './nodes';
+
+// Props of <ReactFlow> must keep their identity between renders: it copies changed ones into its
+// store, and a new array each render would never settle.
+const DELETE_KEYS = ['Delete', 'Backspace'];
+const MULTI_SELECT_KEYS = ['Shift', 'Meta', 'Control'];
+
+const LEVEL_COLOR: Record<string, string> = { off: '#7b8594', low: '#2e7d32', high: '#e08a00', full: '#c62828' };
+
+export interface CanvasProps {
+  document: BehaviorDocument;
+  path: ContainerPath;
+  resolver: Resolver;
+  diagnostics?: Diagnostic[];
+  selection: string[];
+  mode: 'edit' | 'run';
+  overlay?: Record<string, StateOverlay>;
+  lockedPaths?: string[];
+  fitRequest?: number;
+  focusNode?: string;
+  /** a node to bring into view (without zooming) when it is outside: a state just added */
+  reveal?: { id: string; stamp: number };
+  onSelect?: (ids: string[]) => void;
+  onConnect?: (c: { source: string; sourceHandle: string | null; target: string }) => void;
+  onMove?: (positions: Record<string, Position>) => void;
+  /** nodes and edges removed together (the Delete key): one edit */
+  onDelete?: (nodeIds: string[], edgeIds: string[]) => void;
+  onReconnect?: (edgeId: string, c: { source: string; sourceHandle: string | null; target: string }) => void;
+  onOpen?: (name: string) => void;
+  onDrop?: (payload: string, position: Position) => void;
+  onPort?: (path: string, outcome: string) => void;
+  onNoteText?: (index: number, text: string) => void;
+  /** tells the parent how to run an automatic layout of what is shown (with measured sizes) */
+  layoutRef?: React.MutableRefObject<(() => Promise<Record<string, Position>>) | undefined>;
+  /** reported once the graph is drawn: for the benchmark */
+  onRendered?: (info: { nodes: number; layoutMs: number }) => void;
+}
+
+export function Canvas(props: CanvasProps) {
+  const { document: doc, path, resolver, diagnostics, selection, mode } = props;
+  const flow = useReactFlow();
+  // The handlers of the parent change identity with each of its renders; ReactFlow gets stable ones.
+  const handlers = useRef(props);
+  handlers.current = props;
+  const graph = useMemo(() => buildGraph(doc, path, resolver, diagnostics), [doc, path, resolver, diagnostics]);
+  const key = path.join('/');
+  // positions computed for elements the document does not place (display only)
+  const [auto, setAuto] = useState<{ key: string; positions: Record<string, Position> } | undefined>();
+  const layoutMs = useRef(0);
+  // Only states without a position call for a layout; a container outcome without one simply goes
+  // below the states.
+  const statesMissing = useMemo(
+    () => graph.nodes.some((n) => n.type === 'state' && !findEntryPosition(doc, path, n.id)),
+    [graph, doc, path],
+  );
+  const needsLayout = statesMissing && auto?.key !== key;
+  const pending = useRef<string | undefined>(undefined);
+
+  useEffect(() => {
+    if (!needsLayout || pending.current === key) return;
+    pending.current = key;
+    const t0 = performance.now();
+    void layoutGraph(graph.nodes, graph.edges).then((r) => {
+      layoutMs.current = performance.now() - t0;
+      pending.current = undefined;
+      setAuto({ key, positions: r.positions });
+    });
+  }, [needsLayout, key, graph]);
+
+  const bottomRow = useMemo(() => {
+    let maxY = 0;
+    let minX = Infinity;
+    for (const n of graph.nodes) {
+      if (n.type !== 'state') continue;
+      const p = findEntryPosition(doc, path, n.id) ?? (auto?.key === key ? auto.positions[n.id] : undefined) ?? [n.position.x, n.position.y];
+      maxY = Math.max(maxY, p[1]);
+      minX = Math.min(minX, p[0]);
+    }
+    const row: Record<string, { x: number; y: number }> = {};
+    graph.nodes.filter((n) => n.type === 'outcome').forEach((n, i) => (row[n.id] = { x: (Number.isFinite(minX) ? minX : 40) + i * 170, y: maxY + 150 }));
+    return row;
+  }, [graph, doc, path, auto, key]);
+
+  const placed = useCallback(
+    (n: CanvasNode): { x: number; y: number } => {
+      const a = auto?.key === key && (statesMissing || n.type !== 'outcome') ? auto.positions[n.id] : undefined;
+      const explicit =
+        n.type === 'state'
+          ? findEntryPosition(doc, path, n.id)
+          : n.type === 'outcome'
+            ? findOutcomePosition(doc, path, n.id)
+            : n.type === 'note'
+              ? [n.position.x, n.position.y]
+              : undefined;
+      if (explicit) return { x: explicit[0], y: explicit[1] };
+      if (a) return { x: a[0], y: a[1] };
+      if (n.type === 'outcome') return bottomRow[n.id] ?? n.position;
+      return n.position;
+    },
+    [auto, key, doc, path, statesMissing, bottomRow],
+  );
+
+  const [nodes, setNodes] = useState<Node[]>([]);
+  // by content: a parent may pass an equal array that is new with each of its renders
+  const selectionKey = selection.join('\n');
+  useEffect(() => {
+    const sel = new Set(selectionKey ? selectionKey.split('\n') : []);
+    const next: Node[] = graph.nodes.map((n) => {
+      let position = placed(n);
+      if (n.type === 'initial') {
+        // the marker sits above the initial state, wherever that is
+        const target = graph.edges.find((e) => e.source === INITIAL_ID)?.target;
+        const tn = target ? graph.nodes.find((m) => m.id === target) : undefined;
+        if (tn) {
+          const p = placed(tn);
+          position = { x: p.x + 12, y: p.y - 56 };
+        }
+      }
+      return {
+        id: n.id,
+        type: n.type,
+        position,
+        data: n.data,
+        selected: sel.has(n.id),
+        draggable: mode === 'edit' && n.type !== 'initial',
+        deletable: mode === 'edit' && n.type !== 'initial' && n.type !== 'outcome',
+        connectable: mode === 'edit',
+      } as Node;
+    });
+    setNodes(next);
+  }, [graph, placed, selectionKey, mode]);
+
+  const edges: Edge[] = useMemo(
+    () =>
+      graph.edges.map((e) => {
+        const color = e.data.kind === 'initial' ? '#1d2330' : e.data.autonomy ? LEVEL_COLOR[e.data.autonomy] : '#5d6778';
+        const sourcePath = e.source.startsWith('s:') ? pathJoin(path, e.source.slice(2)) : '';
+        const runOverlay = props.overlay?.[sourcePath];
+        const requested = runOverlay?.request === e.data.outcome && e.data.kind === 'transition';
+        return {
+          id: e.id,
+          source: e.source,
+          sourceHandle: e.sourceHandle ?? null,
+          target: e.target,
+          targetHandle: e.targetHandle ?? null,
+          data: e.data,
+          type: 'default',
+          animated: requested,
+          deletable: mode === 'edit',
+          reconnectable: mode === 'edit' && e.data.kind !== 'condition',
+          label: e.data.kind === 'condition' ? `#${(e.data.condition ?? 0) + 1}` : undefined,
+          style: { stroke: requested ? '#e08a00' : color, strokeWidth: requested ? 4 : e.data.autonomy ? 2.5 : 1.6, strokeDasharray: e.data.kind === 'condition' ? '6 4' : undefined },
+          markerEnd: { type: MarkerType.ArrowClosed, color: requested ? '#e08a00' : color },
+        } satisfies Edge;
+      }),
+    [graph, mode, props.overlay, path],
+  );
+
+  // Fit the view when asked, when another container opens, and once the first layout is there.
+  const fitted = useRef('');
+  useEffect(() => {
+    const stamp = `${key}#${props.fitRequest ?? 0}#${needsLayout ? 'wait' : 'ready'}`;
+    if (needsLayout || fitted.current === stamp || nodes.length === 0) return;
+    fitted.current = stamp;
+    const focus = props.focusNode ? 's:' + props.focusNode : undefined;
+    requestAnimationFrame(() => {
+      if (focus && nodes.some((n) => n.id === focus)) void flow.fitView({ nodes: [{ id: focus }], maxZoom: 1.2, duration: 200 });
+      else void flow.fitView({ padding: 0.15, maxZoom: 1.2 });
+      props.onRendered?.({ nodes: nodes.length, layoutMs: layoutMs.current });
+    });
+  }, [key, props.fitRequest, needsLayout, nodes, flow, props.focusNode, props.onRendered]);
+
+  // Bring a node into view when it is outside (a state just added below the others)
+  const revealed = useRef(0);
+  useEffect(() => {
+    const r = props.reveal;
+    if (!r || revealed.current === r.stamp) return;
+    const n = flow.getNode(r.id);
+    if (!n) return;
+    revealed.current = r.stamp;
+    const box = document.querySelector(`[data-testid="${mode === 'edit' ? 'editor-canvas' : 'runtime-canvas'}"]`)?.getBoundingClientRect();
+    if (!box) return;
+    const w = n.measured?.width ?? 180;
+    const h = n.measured?.height ?? 80;
+    const tl = flow.flowToScreenPosition({ x: n.position.x, y: n.position.y });
+    const br = flow.flowToScreenPosition({ x: n.position.x + w, y: n.position.y + h });
+    const inside = tl.x >= box.left && tl.y >= box.top && br.x <= box.right && br.y <= box.bottom;
+    if (!inside) void flow.setCenter(n.position.x + w / 2, n.position.y + h / 2, { zoom: flow.getZoom(), duration: 150 });
+  }, [props.reveal, nodes, flow, mode]);
+
+  // Runtime: follow the focus when it changes
+  useEffect(() => {
+    if (mode !== 'run' || !props.focusNode) return;
+    const id = 's:' + props.focusNode;
+    if (!nodes.some((n) => n.id === id)) return;
+    void flow.fitView({ nodes: [{ id }], maxZoom: 1.1, minZoom: 0.4, duration: 250, padding: 1.2 });
+  }, [mode, props.focusNode, nodes.length > 0, flow]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  if (props.layoutRef) {
+    props.layoutRef.current = async () => {
+      const sizes: Record<string, { width: number; height: number }> = {};
+      for (const n of flow.getNodes()) if (n.measured?.width && n.measured?.height) sizes[n.id] = { width: n.measured.width, height: n.measured.height };
+      const r = await layoutGraph(graph.nodes, graph.edges, { sizes });
+      return r.positions;
+    };
+  }
+
+  // Selection: React Flow reports a user's clicks as 'select' changes; a selection the parent sets
+  // (a new state, a diagnostic clicked) comes back in through the nodes' `selected` flags. Only the
+  // former is reported up, so the two never chase each other.
+  const onNodesChange = useCallback((changes: NodeChange[]) => {
+    setNodes((ns) => {
+      const next = applyNodeChanges(changes, ns);
+      if (changes.some((c) => c.type === 'select')) {
+        const ids = next.filter((n) => n.selected && n.id !== INITIAL_ID).map((n) => n.id);
+        queueMicrotask(() => handlers.current.onSelect?.(ids));
+      }
+      return next;
+    });
+  }, []);
+
+  const onDragStop = useCallback(
+    (_: unknown, __: Node, dragged: Node[]) => {
+      const positions: Record<string, Position> = {};
+      for (const n of dragged) if (n.id !== INITIAL_ID) positions[n.id] = [n.position.x, n.position.y];
+      handlers.current.onMove?.(positions);
+    },
+    [],
+  );
+
+  const isValidConnection = useCallback(
+    (c: Connection | Edge) => {
+      if (c.source === c.target && c.source === INITIAL_ID) return false;
+      if (c.target === INITIAL_ID || c.target.startsWith('n:')) return false;
+      if (c.source === INITIAL_ID) return c.target.startsWith('s:');
+      return c.target.startsWith('s:') || c.target.startsWith('o:');
+    },
+    [],
+  );
+
+  const onConnect = useCallback((c: Connection) => handlers.current.onConnect?.({ source: c.source, sourceHandle: c.sourceHandle ?? null, target: c.target }), []);
+  const onReconnect = useCallback(
+    (old: Edge, c: Connection) => handlers.current.onReconnect?.(old.id, { source: c.source, sourceHandle: c.sourceHandle ?? null, target: c.target }),
+    [],
+  );
+  const onDelete = useCallback(({ nodes: ns, edges: es }: { nodes: Node[]; edges: Edge[] }) => handlers.current.onDelete?.(ns.map((n) => n.id), es.map((e) => e.id)), []);
+  const onNodeDoubleClick = useCallback((_: unknown, n: Node) => {
+    if (n.type === 'state' && (n.data as { kind: string }).kind === 'container') handlers.current.onOpen?.((n.data as { name: string }).name);
+  }, []);
+
+  const context: CanvasContextValue = useMemo(
+    () => ({ mode, overlay: props.overlay ?? {}, onPort: props.onPort, onNoteText: props.onNoteText, lockedPaths: props.lockedPaths }),
+    [mode, props.overlay, props.onPort, props.onNoteText, props.lockedPaths],
+  );
+
+  const large = nodes.length > 150;
+  return (
+    <CanvasContext.Provider value={context}>
+      <div
+        style={{ width: '100%', height: '100%' }}
+        data-testid={mode === 'edit' ? 'editor-canvas' : 'runtime-canvas'}
+        data-container={'/' + path.join('/')}
+        data-laid-out={needsLayout ? 'no' : 'yes'}
+        onDragOver={(e) => {
+          if (mode === 'edit' && e.dataTransfer.types.includes('application/x-tandem-state')) e.preventDefault();
+        }}
+        onDrop={(e) => {
+          const payload = e.dataTransfer.getData('application/x-tandem-state');
+          if (!payload || mode !== 'edit') return;
+          e.preventDefault();
+          const p = flow.screenToFlowPosition({ x: e.clientX, y: e.clientY });
+          props.onDrop?.(payload, [p.x, p.y]);
+        }}
+      >
+        <ReactFlow
+          nodes={nodes}
+          edges={edges}
+          nodeTypes={nodeTypes}
+          onNodesChange={onNodesChange}
+          onNodeDragStop={onDragStop}
+          onConnect={onConnect}
+          onReconnect={onReconnect}
+          onDelete={onDelete}
+          onNodeDoubleClick={onNodeDoubleClick}
+          isValidConnection={isValidConnection}
+          nodesDraggable={mode === 'edit'}
+          nodesConnectable={mode === 'edit'}
+          edgesReconnectable={mode === 'edit'}
+          deleteKeyCode={mode === 'edit' ? DELETE_KEYS : null}
+          multiSelectionKeyCode={MULTI_SELECT_KEYS}
+          connectionRadius={30}
+          minZoom={0.05}
+          maxZoom={2.5}
+          onlyRenderVisibleElements={large}
+        >
+          <Background gap={20} />
+          <Controls showInteractive={false} />
+          {!large && <MiniMap pannable zoomable />}
+        </ReactFlow>
+      </div>
+    </CanvasContext.Provider>
+  );
+}
+
+function pathJoin(path: ContainerPath, name: string) {
+  return '/' + [...path, name].join('/');
+}
+
+function containerBody(doc: BehaviorDocument, path: ContainerPath) {
+  let states = doc.root.states;
+  let body: { layout?: BehaviorDocument['root']['layout']; states?: typeof states } = doc.root;
+  for (const name of path) {
+    const e = states?.find((s) => s.name === name);
+    if (!e) return undefined;
+    body = e;
+    states = e.states ?? [];
+  }
+  return body;
+}
+
+function findEntryPosition(doc: BehaviorDocument, path: ContainerPath, id: string): Position | undefined {
+  return containerBody(doc, path)?.states?.find((s) => s.name === id.slice(2))?.position;
+}
+
+function findOutcomePosition(doc: BehaviorDocument, path: ContainerPath, id: string): Position | undefined {
+  return containerBody(doc, path)?.layout?.outcomes?.[id.slice(2)];
+}
