@@ -8,6 +8,8 @@ export default defineConfig({
     chunkSizeWarningLimit: 2000,
     sourcemap: true,
     rollupOptions: {
+      // bench.html: the editor's canvas on a generated behavior, for bench/render.mjs
+      input: { main: 'index.html', bench: 'bench.html' },
       onwarn(warning, warn) {
         // @xyflow/react marks itself "use client" for React Server Components; irrelevant here
         if (warning.code === 'MODULE_LEVEL_DIRECTIVE') return;

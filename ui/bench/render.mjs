@@ -1,0 +1,64 @@
+// Benchmark (not a test): the editor's canvas on a generated behavior of 500 states (or
+// --states N), in headless Chromium: the automatic layout (elkjs, in its web worker), the first
+// render until every node is drawn and measured, and one edit (a rename) until it is drawn again.
+// Each run loads the page afresh; prints every run and the medians. Target: layout + render <= 1 s.
+//
+//   npm run build && node bench/render.mjs [--states 500] [--runs 7]
+
+import { createServer } from 'node:http';
+import { readFile } from 'node:fs/promises';
+import { extname, join, normalize } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const args = process.argv.slice(2);
+const option = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? Number(args[i + 1]) : fallback;
+};
+const states = option('--states', 500);
+const runs = option('--runs', 7);
+const dist = fileURLToPath(new URL('../dist/', import.meta.url));
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.map': 'application/json' };
+
+const server = createServer(async (req, res) => {
+  const path = normalize(decodeURIComponent(new URL(req.url, 'http://x').pathname)).replace(/^(\.\.[/\\])+/, '');
+  try {
+    const body = await readFile(join(dist, path === '/' ? 'bench.html' : path));
+    res.writeHead(200, { 'Content-Type': types[extname(path)] ?? 'application/octet-stream' });
+    res.end(body);
+  } catch {
+    res.writeHead(404);
+    res.end();
+  }
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const port = server.address().port;
+
+// playwright-core starts Chromium with a fresh, empty profile of its own
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+  headless: true,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+const results = [];
+try {
+  for (let i = 0; i < runs; i++) {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
+    await page.goto(`http://127.0.0.1:${port}/bench.html?states=${states}`);
+    const r = await page.waitForFunction(() => window.benchResult, null, { timeout: 120_000, polling: 50 }).then((h) => h.jsonValue());
+    results.push(r);
+    console.log(`run ${i + 1}: layout ${r.layoutMs.toFixed(0)} ms, render ${r.renderMs.toFixed(0)} ms (${r.nodes} nodes), total ${(r.layoutMs + r.renderMs).toFixed(0)} ms, edit ${r.editMs.toFixed(0)} ms`);
+    await page.close();
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const m = (k) => median(results.map((r) => r[k]));
+const total = median(results.map((r) => r.layoutMs + r.renderMs));
+console.log(`\n${states} states, ${runs} runs, medians: layout ${m('layoutMs').toFixed(0)} ms, render ${m('renderMs').toFixed(0)} ms, layout + render ${total.toFixed(0)} ms (target <= 1000), edit ${m('editMs').toFixed(0)} ms`);
