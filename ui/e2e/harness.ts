@@ -13,7 +13,8 @@ import { chromium, type Browser, type BrowserContext, type Page } from 'playwrig
 const here = dirname(fileURLToPath(import.meta.url));
 export const uiDir = resolve(here, '..');
 export const repoDir = resolve(uiDir, '..');
-export const artifacts = resolve(repoDir, 'artifacts/ui');
+/** Screenshots: scripts/ui.sh sets build/ui-artifacts/. */
+export const artifacts = resolve(process.env.TANDEM_UI_ARTIFACTS ?? join(repoDir, 'build/ui-artifacts'));
 
 export const TOKENS = {
   supervisor: 'e2e-supervisor-3f9a0c2e6b7d41e8',
