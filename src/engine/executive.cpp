@@ -1,6 +1,7 @@
 #include "tandem/engine/executive.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace tandem::engine {
 
@@ -261,16 +262,18 @@ void Executive::check_link() {
   if (operator_connected_ || link_lost_ || clock_.now() - last_heard_ < options_.link_loss.timeout) return;
   link_lost_ = true;
   if (!behavior_ || !behavior_->running()) return;
-  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(options_.link_loss.timeout).count();
+  std::ostringstream timeout;  // "10", "0.5"
+  timeout << std::chrono::duration<double>(options_.link_loss.timeout).count();
+  const std::string seconds = timeout.str();
   const auto drop = options_.link_loss.drop_to;
   if (drop && static_cast<int>(behavior_->autonomy()) > static_cast<int>(*drop)) {
     behavior_->log(Severity::warning, "",
-                   "no operator heard for " + std::to_string(seconds) + " s: autonomy dropped to '" +
+                   "no operator heard for " + seconds + " s: autonomy dropped to '" +
                        std::string(to_string(*drop)) + "'; waiting transitions keep waiting");
     behavior_->submit({.id = 0, .action = command::SetAutonomy{*drop}});
   } else {
     behavior_->log(Severity::warning, "",
-                   "no operator heard for " + std::to_string(seconds) + " s: keeping autonomy '" +
+                   "no operator heard for " + seconds + " s: keeping autonomy '" +
                        std::string(to_string(behavior_->autonomy())) + "'; waiting transitions keep waiting");
   }
 }

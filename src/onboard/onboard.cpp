@@ -201,12 +201,7 @@ void Onboard::on_message(const link::SessionInfo& session, link::Message message
         } else if constexpr (std::is_same_v<M, link::Switch>) {
           on_switch(session, m);
         } else if constexpr (std::is_same_v<M, link::Attach> || std::is_same_v<M, link::Sync>) {
-          std::string hash;
-          {
-            const std::lock_guard lock(mutex_);
-            if (running_) hash = running_->hash;
-          }
-          executive_.post([this, s = session.id, id, hash](const Behavior* b) {
+          executive_.post([this, s = session.id, id](const Behavior* b) {
             link::Snapshot snap;
             snap.command = id;
             std::vector<link::Message> extra;
@@ -214,7 +209,7 @@ void Onboard::on_message(const link::SessionInfo& session, link::Message message
               const std::lock_guard lock(mutex_);
               snap.behavior = running_ ? running_->id : 0;
               snap.name = b->name();
-              snap.hash = hash;
+              snap.hash = running_ ? running_->hash : std::string();  // with the id, on the tick thread
               snap.autonomy = b->autonomy();
               snap.paused = b->paused();
               for (const Node* n : b->active_nodes()) {

@@ -18,6 +18,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
+trap 'exit 1' INT TERM HUP
 
 fail() {
   echo "FAIL: $*"
@@ -211,5 +212,9 @@ eventually watch_shows "status finished Hello Again: preempted" || fail "the run
 code=$?
 [ "$code" -eq 3 ] || fail "tandem op reached a stopped onboard (exit $code)"
 
+# watch ends cleanly on SIGTERM too.
 kill -TERM "$watcher"
+wait "$watcher"
+watched=$?
+[ "$watched" -eq 0 ] || fail "tandem op watch exited $watched after SIGTERM"
 echo "PASS"

@@ -142,7 +142,7 @@ TEST_F(LinkTest, LinkLossDropsTheLevelAndWaitingTransitionsKeepWaiting) {
   const auto log = observer->wait_for<link::LogLine>(
       [](const link::LogLine& l) { return l.text.find("no operator heard") != std::string::npos; });
   ASSERT_TRUE(log);
-  EXPECT_NE(log->text.find("autonomy dropped to 'low'"), std::string::npos) << log->text;
+  EXPECT_NE(log->text.find("no operator heard for 0.5 s: autonomy dropped to 'low'"), std::string::npos) << log->text;
   EXPECT_NE(log->text.find("waiting transitions keep waiting"), std::string::npos) << log->text;
 
   auto back = connect(kOperatorToken);
