@@ -5,6 +5,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(${CMAKE_CURRENT_LIST_DIR}/TandemPlugin.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/TandemBehavior.cmake)
 
 set(TANDEM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/Tandem)
 set(TANDEM_INSTALLED_COMPONENTS)
@@ -72,4 +73,5 @@ install(FILES
   ${PROJECT_BINARY_DIR}/TandemConfig.cmake
   ${PROJECT_BINARY_DIR}/TandemConfigVersion.cmake
   ${CMAKE_CURRENT_LIST_DIR}/TandemPlugin.cmake
+  ${CMAKE_CURRENT_LIST_DIR}/TandemBehavior.cmake
   DESTINATION ${TANDEM_INSTALL_CMAKEDIR})

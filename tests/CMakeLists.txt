@@ -8,7 +8,7 @@ function(tandem_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(component core states model sim engine link onboard ocs apps)
+foreach(component core states model sim engine codegen link onboard ocs testing apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -35,5 +35,6 @@ void add_fmt(CLI::App& app, Shared& shared);
 void add_onboard(CLI::App& app, Shared& shared);
 void add_op(CLI::App& app, Shared& shared);
 void add_ocs(CLI::App& app, Shared& shared);
+void add_codegen(CLI::App& app, Shared& shared);
 
 }  // namespace tandem::app
