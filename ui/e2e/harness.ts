@@ -153,6 +153,21 @@ export interface Client {
 export async function client(browser: Browser, stack: Stack, role: RoleName): Promise<Client> {
   const context = await browser.newContext({ viewport: { width: 1600, height: 950 } });
   const page = await context.newPage();
+  // Every message the station sends this page, as it arrives (to count events the screen does not
+  // show one by one, such as a repeated state's 'entered').
+  await page.addInitScript(() => {
+    const received: unknown[] = [];
+    (window as unknown as { received: unknown[] }).received = received;
+    const Native = window.WebSocket;
+    window.WebSocket = class extends Native {
+      constructor(url: string | URL, protocols?: string | string[]) {
+        super(url, protocols);
+        this.addEventListener('message', (e) => {
+          if (typeof e.data === 'string') received.push(JSON.parse(e.data));
+        });
+      }
+    };
+  });
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('console', (m) => {
@@ -187,6 +202,14 @@ export async function connect(page: Page, fromState: string, outcome: string, to
   await page.mouse.move((a.x + b.x) / 2, (a.y + b.y) / 2 + 20, { steps: 8 });
   await page.mouse.move(b.x + b.width / 2, b.y + b.height / 2, { steps: 8 });
   await page.mouse.up();
+}
+
+/** The messages of a type (and path) the page has received so far. */
+export async function received(page: Page, type: string, path?: string): Promise<Record<string, unknown>[]> {
+  return page.evaluate(
+    ([t, p]) => ((window as unknown as { received: Record<string, unknown>[] }).received ?? []).filter((m) => m.type === t && (p === null || m.path === p)),
+    [type, path ?? null] as const,
+  );
 }
 
 export { waitFor };

@@ -15,8 +15,7 @@ import { canRedo, canUndo } from '../../model/history';
 import { interfaceOf } from '../../model/interface';
 
 /** The first place at or to the right of `p` where a new state covers no other. */
-function freeSpot(states: { position?: Position }[], p: Position): Position {
-  const taken = states.filter((s) => s.position).map((s) => s.position!);
+function freeSpot(taken: Position[], p: Position): Position {
   let [x, y] = p;
   for (let i = 0; i < 50 && taken.some(([a, b]) => Math.abs(a - x) < 190 && Math.abs(b - y) < 100); i++) x += 200;
   return [x, y];
@@ -59,10 +58,15 @@ function EditorBody({ session }: { session: Session }) {
       if (!pos) {
         // Below the selected state (the next step of a chain), else in the middle of the view;
         // moved right until it covers nothing.
+        // Where the canvas draws them: a state without a position in the document (the running
+        // version's) is drawn where the automatic layout put it.
         const box = document.querySelector('[data-testid="editor-canvas"]')?.getBoundingClientRect();
         const center = box ? flow.screenToFlowPosition({ x: box.left + box.width / 2, y: box.top + box.height / 3 }) : { x: 100, y: 100 };
-        pos = before?.position ? [before.position[0], before.position[1] + 140] : [Math.round(center.x - 80), Math.round(center.y)];
-        pos = freeSpot(view?.states ?? [], pos);
+        const drawn = flow.getNodes().filter((n) => n.type === 'state' || n.type === 'outcome');
+        const at = before && (before.position ?? drawn.find((n) => n.id === 's:' + before.name)?.position);
+        const where = (q: Position | { x: number; y: number }): Position => (Array.isArray(q) ? q : [q.x, q.y]);
+        pos = at ? [where(at)[0], where(at)[1] + 140] : [Math.round(center.x - 80), Math.round(center.y)];
+        pos = freeSpot(drawn.map((n) => [n.position.x, n.position.y]), pos);
       }
       let name = '';
       let connected = '';
