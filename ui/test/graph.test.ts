@@ -114,6 +114,14 @@ describe('layout', () => {
     // the note goes to the right of everything
     expect(r.positions['n:0'][0]).toBeGreaterThan(r.width);
   });
+  it('puts container outcomes nothing leads to below the states, not beside them', async () => {
+    const d = generateDocument(4);
+    d.interface.outcomes = [...d.interface.outcomes, 'aborted'];
+    const g = buildGraph(d, [], resolver(d));
+    const r = await layoutGraph(g.nodes, g.edges);
+    const lowest = Math.max(...g.nodes.filter((n) => n.type === 'state').map((n) => r.positions[n.id][1]));
+    expect(r.positions['o:aborted'][1]).toBeGreaterThan(lowest);
+  });
   it('lays out 500 states', async () => {
     const d = generateDocument(500);
     const g = buildGraph(d, [], resolver(d));

@@ -103,6 +103,23 @@ export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], opti
     width = Math.max(width, x + (c.width ?? 0));
     height = Math.max(height, y + (c.height ?? 0));
   }
+  // A container outcome nothing leads to is a component of its own, which ELK puts beside the
+  // others, at the top: it goes on the bottom row, after the outcomes that are reached.
+  const reached = new Set(elkEdges.map((e) => e.targets[0]));
+  const outcomes = (out.children ?? []).filter((c) => c.id.startsWith('o:'));
+  const lonely = outcomes.filter((c) => !reached.has(c.id));
+  if (lonely.length) {
+    const placed = outcomes.filter((c) => reached.has(c.id));
+    const others = (out.children ?? []).filter((c) => !c.id.startsWith('o:'));
+    const y = placed.length ? Math.max(...placed.map((c) => positions[c.id][1])) : Math.max(40, ...others.map((c) => positions[c.id][1] + (c.height ?? 0) + spacing + 10));
+    let x = placed.length ? Math.max(...placed.map((c) => positions[c.id][0] + (c.width ?? 0) + spacing)) : Math.min(...others.map((c) => positions[c.id][0]), 40);
+    for (const c of lonely) {
+      positions[c.id] = [Math.round(x), Math.round(y)];
+      x += (c.width ?? 0) + spacing;
+    }
+    width = Math.max(width, x);
+    height = Math.max(height, y + Math.max(...lonely.map((c) => c.height ?? 0)));
+  }
   // Notes go to the right of everything, one under the other, in their order.
   let ny = 40;
   for (const n of notes) {

@@ -133,15 +133,15 @@ export function Dashboard({ session }: { session: Session }) {
                 </td>
                 <td style={{ width: 70 }}>
                   {(p.type === 'number' || p.type === 'integer') && (
-                    <CommitInput value={p.min === undefined ? '' : String(p.min)} validate={(t) => (t === '' || Number.isFinite(Number(t)) ? undefined : 'a number')} onCommit={(t) => change(i, { min: t === '' ? undefined : Number(t) })} />
+                    <CommitInput testId={`parameter-${p.name}-min`} value={p.min === undefined ? '' : String(p.min)} validate={(t) => (t === '' || Number.isFinite(Number(t)) ? undefined : 'a number')} onCommit={(t) => change(i, { min: t === '' ? undefined : Number(t) })} />
                   )}
                 </td>
                 <td style={{ width: 70 }}>
                   {(p.type === 'number' || p.type === 'integer') && (
-                    <CommitInput value={p.max === undefined ? '' : String(p.max)} validate={(t) => (t === '' || Number.isFinite(Number(t)) ? undefined : 'a number')} onCommit={(t) => change(i, { max: t === '' ? undefined : Number(t) })} />
+                    <CommitInput testId={`parameter-${p.name}-max`} value={p.max === undefined ? '' : String(p.max)} validate={(t) => (t === '' || Number.isFinite(Number(t)) ? undefined : 'a number')} onCommit={(t) => change(i, { max: t === '' ? undefined : Number(t) })} />
                   )}
                 </td>
-                <td>{p.type === 'enum' && <CommitInput value={(p.options ?? []).join(', ')} onCommit={(t) => change(i, { options: splitNames(t) })} />}</td>
+                <td>{p.type === 'enum' && <CommitInput testId={`parameter-${p.name}-options`} value={(p.options ?? []).join(', ')} onCommit={(t) => change(i, { options: splitNames(t) })} />}</td>
                 <td>
                   <button title="Remove" onClick={() => setParams(params.filter((_, j) => j !== i))}>
                     ✕

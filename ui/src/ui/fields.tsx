@@ -177,6 +177,7 @@ export function UserdataEditor(props: { value: Record<string, Json>; onCommit: (
               <td className="mono">{k}</td>
               <td>
                 <CommitInput
+                  testId={props.testId ? `${props.testId}-${k}` : undefined}
                   disabled={props.disabled}
                   value={formatField('yaml', v)}
                   validate={(t) => parseField('yaml', t).error}

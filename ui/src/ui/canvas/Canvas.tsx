@@ -207,14 +207,18 @@ export function Canvas(props: CanvasProps) {
     const n = flow.getNode(r.id);
     if (!n) return;
     revealed.current = r.stamp;
-    const box = document.querySelector(`[data-testid="${mode === 'edit' ? 'editor-canvas' : 'runtime-canvas'}"]`)?.getBoundingClientRect();
+    const canvas = document.querySelector(`[data-testid="${mode === 'edit' ? 'editor-canvas' : 'runtime-canvas'}"]`);
+    const box = canvas?.getBoundingClientRect();
     if (!box) return;
     const w = n.measured?.width ?? 180;
     const h = n.measured?.height ?? 80;
     const tl = flow.flowToScreenPosition({ x: n.position.x, y: n.position.y });
     const br = flow.flowToScreenPosition({ x: n.position.x + w, y: n.position.y + h });
     const inside = tl.x >= box.left && tl.y >= box.top && br.x <= box.right && br.y <= box.bottom;
-    if (!inside) void flow.setCenter(n.position.x + w / 2, n.position.y + h / 2, { zoom: flow.getZoom(), duration: 150 });
+    // under the minimap it cannot be clicked: that counts as out of view too
+    const mini = canvas!.querySelector('.react-flow__minimap')?.getBoundingClientRect();
+    const covered = !!mini && tl.x < mini.right && br.x > mini.left && tl.y < mini.bottom && br.y > mini.top;
+    if (!inside || covered) void flow.setCenter(n.position.x + w / 2, n.position.y + h / 2, { zoom: flow.getZoom(), duration: 150 });
   }, [props.reveal, nodes, flow, mode]);
 
   // Runtime: follow the focus when it changes
