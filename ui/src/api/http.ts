@@ -115,6 +115,10 @@ export class StationApi {
   mirror() {
     return this.request<Record<string, Json>>('GET', '/api/mirror');
   }
+  /** topic -> the latest value the robot published */
+  telemetry() {
+    return this.request<Record<string, Json>>('GET', '/api/telemetry');
+  }
   structure() {
     return this.request<StructureAnswer>('GET', '/api/structure');
   }

@@ -10,6 +10,7 @@ import { diffDocuments, type DocumentDiff } from '../model/diff';
 import { canRedo, canUndo, push, redo, startHistory, undo, type History } from '../model/history';
 import type { Resolver } from '../model/interface';
 import { apply, initialRuntime, logLine, setStructure, type RuntimeState } from '../model/runtime';
+import { applyTelemetry, type Telemetry } from '../model/site';
 import type { AutonomyLevel, BehaviorDocument, Diagnostic, Json, StateLibrary } from '../model/types';
 import { Store } from './store';
 
@@ -102,6 +103,8 @@ export class Session {
   });
   readonly editor = new Store<EditorState>(this.freshEditor(doc.newDocument()));
   readonly runtime = new Store<RuntimeState>(initialRuntime());
+  /** The latest value of each telemetry topic the robot publishes (the simulated site's, ...). */
+  readonly telemetry = new Store<Telemetry>({});
   api?: StationApi;
   link?: LinkClient;
   private toastId = 0;
@@ -136,6 +139,7 @@ export class Session {
     this.link.connect();
     void this.loadStates();
     void this.refreshLibrary();
+    void this.loadTelemetry();
     void this.pollStatus();
     this.statusTimer = setInterval(() => void this.pollStatus(), 2000);
   }
@@ -212,6 +216,10 @@ export class Session {
       return;
     }
     if (m.type === 'structure') return;
+    if (m.type === 'telemetry') {
+      this.telemetry.set((t) => applyTelemetry(t, m));
+      return;
+    }
     const { state, effects } = apply(this.runtime.get(), m);
     this.runtime.set(state);
     if (effects.sync && this.link) void this.link.send({ type: 'sync' });
@@ -241,6 +249,13 @@ export class Session {
 
   /** The document of the running version, as the station knows it. */
   structureDocument?: BehaviorDocument;
+
+  /** The station's latest telemetry; a topic the WebSocket brought meanwhile is newer and stays. */
+  async loadTelemetry() {
+    if (!this.api) return;
+    const r = await this.api.telemetry();
+    if (r.ok) this.telemetry.set((t) => ({ ...r.body, ...t }));
+  }
 
   async loadStates() {
     if (!this.api) return;

@@ -17,6 +17,8 @@ import { Canvas } from '../canvas/Canvas';
 import type { StateOverlay } from '../canvas/nodes';
 import { ValueEditor } from '../fields';
 import { ConfirmDialog } from '../dialogs';
+import { SiteView } from './SiteView';
+import { SITE_TOPIC } from '../../model/site';
 
 export function Runtime({ session }: { session: Session }) {
   return (
@@ -36,6 +38,7 @@ interface Pending {
 function RuntimeBody({ session }: { session: Session }) {
   const rt = useStore(session.runtime);
   const s = useStore(session.state);
+  const site = useStore(session.telemetry)[SITE_TOPIC] !== undefined;
   const running = rt.behavior !== 0;
   const doc = session.structureDocument && rt.structureBehavior === rt.behavior ? session.structureDocument : undefined;
   const operator = session.can('operator');
@@ -224,51 +227,54 @@ function RuntimeBody({ session }: { session: Session }) {
         ))}
       </div>
 
-      <div className="graph">
-        {!running && <StartPanel session={session} />}
-        {running && doc && resolver && (
-          <>
-            <div style={{ position: 'absolute', top: 6, left: 8, zIndex: 5, display: 'flex', gap: 6, alignItems: 'center', background: 'rgba(255,255,255,0.9)', padding: '2px 6px', borderRadius: 6 }}>
-              <div className="breadcrumb">
-                {[{ n: rt.name || '/', p: [] as string[] }, ...shownPath.map((n, i) => ({ n, p: shownPath.slice(0, i + 1) }))].map((c, i) => (
-                  <span key={i}>
-                    {i > 0 && ' › '}
-                    <button
-                      onClick={() => {
-                        setFollow(false);
-                        setViewPath(c.p);
-                      }}
-                    >
-                      {c.n}
-                    </button>
-                  </span>
-                ))}
+      <div className={`graph ${site ? 'with-site' : ''}`}>
+        <div className="behavior-pane">
+          {!running && <StartPanel session={session} />}
+          {running && doc && resolver && (
+            <>
+              <div style={{ position: 'absolute', top: 6, left: 8, zIndex: 5, display: 'flex', gap: 6, alignItems: 'center', background: 'rgba(255,255,255,0.9)', padding: '2px 6px', borderRadius: 6 }}>
+                <div className="breadcrumb">
+                  {[{ n: rt.name || '/', p: [] as string[] }, ...shownPath.map((n, i) => ({ n, p: shownPath.slice(0, i + 1) }))].map((c, i) => (
+                    <span key={i}>
+                      {i > 0 && ' › '}
+                      <button
+                        onClick={() => {
+                          setFollow(false);
+                          setViewPath(c.p);
+                        }}
+                      >
+                        {c.n}
+                      </button>
+                    </span>
+                  ))}
+                </div>
+                <label>
+                  <input type="checkbox" checked={follow} onChange={(e) => setFollow(e.target.checked)} data-testid="follow" /> follow the active state
+                </label>
               </div>
-              <label>
-                <input type="checkbox" checked={follow} onChange={(e) => setFollow(e.target.checked)} data-testid="follow" /> follow the active state
-              </label>
-            </div>
-            <Canvas
-              document={doc}
-              path={shownPath}
-              resolver={resolver}
-              selection={selection}
-              mode="run"
-              overlay={overlay}
-              focusNode={follow && leaf ? leaf.slice(leaf.lastIndexOf('/') + 1) : undefined}
-              onSelect={(ids) => {
-                const id = ids.find((x) => x.startsWith('s:'));
-                setSelected(id ? d.pathOf(shownPath, id.slice(2)) : undefined);
-              }}
-              onOpen={(name) => {
-                setFollow(false);
-                setViewPath([...shownPath, name]);
-              }}
-              onPort={onPort}
-            />
-          </>
-        )}
-        {running && !doc && <div className="empty">Waiting for the structure of the running behavior from the station…</div>}
+              <Canvas
+                document={doc}
+                path={shownPath}
+                resolver={resolver}
+                selection={selection}
+                mode="run"
+                overlay={overlay}
+                focusNode={follow && leaf ? leaf.slice(leaf.lastIndexOf('/') + 1) : undefined}
+                onSelect={(ids) => {
+                  const id = ids.find((x) => x.startsWith('s:'));
+                  setSelected(id ? d.pathOf(shownPath, id.slice(2)) : undefined);
+                }}
+                onOpen={(name) => {
+                  setFollow(false);
+                  setViewPath([...shownPath, name]);
+                }}
+                onPort={onPort}
+              />
+            </>
+          )}
+          {running && !doc && <div className="empty">Waiting for the structure of the running behavior from the station…</div>}
+        </div>
+        {site && <SiteView session={session} />}
       </div>
 
       <div className="side">
