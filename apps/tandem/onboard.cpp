@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app.hpp"
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/link/auth.hpp"
 #include "tandem/onboard/onboard.hpp"
 
@@ -19,6 +20,7 @@ struct OnboardArgs {
   int port = 7450;
   std::string robot = "robot";
   std::vector<std::string> libraries;
+  std::vector<std::string> behavior_paths;
   std::string tokens;
   std::string port_file;
   double link_timeout = 10;
@@ -50,6 +52,8 @@ int run_onboard(const OnboardArgs& args, const Shared& shared) {
   options.server.robot = args.robot;
   options.server.tokens = std::move(tokens);
   for (const auto& l : args.libraries) options.library.emplace_back(l);
+  options.behavior_path = codegen::behavior_search_path(
+      std::vector<std::filesystem::path>(args.behavior_paths.begin(), args.behavior_paths.end()));
   options.engine.link_loss.timeout = std::chrono::milliseconds(static_cast<long>(args.link_timeout * 1000));
   if (args.on_link_loss != "keep") {
     const auto level = parse_autonomy(args.on_link_loss);
@@ -110,6 +114,8 @@ void add_onboard(CLI::App& app, Shared& shared) {
   cmd->add_option("--port", args->port, "Port to listen on (0: any free port)")->check(CLI::Range(0, 65535));
   cmd->add_option("--robot", args->robot, "The robot's name, as operators see it");
   cmd->add_option("--library", args->libraries, "Directory of behavior documents deployed with the robot");
+  cmd->add_option("--behavior-path", args->behavior_paths,
+                  "Behavior plugin (compiled behaviors) or directory of them; also TANDEM_BEHAVIOR_PATH");
   cmd->add_option("--tokens", args->tokens,
                   "File of operator tokens ('TOKEN ROLE [NAME]' per line); else the TANDEM_TOKENS variable")
       ->check(CLI::ExistingFile);

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/model/build.hpp"
 #include "tandem/model/check.hpp"
 #include "tandem/model/diagnostic.hpp"
@@ -47,7 +48,81 @@ std::vector<std::pair<std::string, Value>> pairs_of(const Value& object) {
   return out;
 }
 
+/// Every behavior plugin file of `path` with its modification time (see CompiledLibrary::load).
+std::map<std::filesystem::path, std::filesystem::file_time_type> plugin_files(
+    const std::vector<std::filesystem::path>& path) {
+  std::map<std::filesystem::path, std::filesystem::file_time_type> out;
+  std::error_code ec;
+  for (const auto& entry : path) {
+    if (std::filesystem::is_regular_file(entry, ec)) {
+      out.emplace(entry, std::filesystem::last_write_time(entry, ec));
+    } else if (std::filesystem::is_directory(entry, ec)) {
+      for (const auto& f : std::filesystem::directory_iterator(entry, ec)) {
+        if (f.is_regular_file(ec) && f.path().extension().string() == model::plugin_suffix()) {
+          out.emplace(f.path(), f.last_write_time(ec));
+        }
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+/// The robot's compiled behaviors. Looked up on the worker thread when a version is prepared, and
+/// loaded again there when a plugin file appeared or changed: a recompiled B' deployed while B runs
+/// is found by its model's hash, and the B still running keeps its own library loaded.
+class Onboard::Compiled {
+public:
+  Compiled(std::vector<std::filesystem::path> path, std::function<void(Severity, const std::string&)> log)
+      : path_(std::move(path)), log_(std::move(log)) {
+    reload();
+  }
+
+  [[nodiscard]] std::shared_ptr<const codegen::CompiledLibrary> library() const {
+    const std::lock_guard lock(mutex_);
+    return library_;
+  }
+
+  /// The compiled behavior whose model is exactly `hash`, or nullptr (the version runs interpreted).
+  [[nodiscard]] std::shared_ptr<const codegen::CompiledBehavior> find(const std::string& name,
+                                                                      const std::string& hash) {
+    auto behavior = library()->find(name);
+    if ((!behavior || behavior->hash() != hash) && plugin_files(path_) != seen_files()) {
+      reload();
+      behavior = library()->find(name);
+    }
+    return behavior && behavior->hash() == hash ? behavior : nullptr;
+  }
+
+private:
+  [[nodiscard]] std::map<std::filesystem::path, std::filesystem::file_time_type> seen_files() const {
+    const std::lock_guard lock(mutex_);
+    return seen_;
+  }
+
+  void reload() {
+    auto files = plugin_files(path_);
+    auto library = std::make_shared<codegen::CompiledLibrary>();
+    const codegen::BehaviorReport report = library->load(path_);
+    for (const auto& f : report.failed) log_(Severity::error, f.error);
+    for (const auto& w : report.warnings) log_(Severity::warning, w);
+    for (const auto& l : report.loaded) {
+      std::string names;
+      for (const auto& n : l.behaviors) names += (names.empty() ? "" : ", ") + n;
+      log_(Severity::info, "compiled behaviors from " + l.file.string() + ": " + names);
+    }
+    const std::lock_guard lock(mutex_);
+    library_ = std::move(library);
+    seen_ = std::move(files);
+  }
+
+  const std::vector<std::filesystem::path> path_;
+  const std::function<void(Severity, const std::string&)> log_;
+  mutable std::mutex mutex_;
+  std::shared_ptr<const codegen::CompiledLibrary> library_;
+  std::map<std::filesystem::path, std::filesystem::file_time_type> seen_;
+};
 
 /// Everything the executive reports, turned into link messages (on the tick thread).
 class Onboard::Relay final : public engine::Listener {
@@ -126,6 +201,14 @@ Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Op
       relay_(std::make_unique<Relay>(*this)) {
   for (const auto& dir : options_.library) {
     for (const auto& d : library_.load_directory(dir)) log(d.severity, model::format(d));
+  }
+  if (!options_.behavior_path.empty()) {
+    compiled_ = std::make_shared<Compiled>(options_.behavior_path,
+                                           [this](Severity severity, const std::string& text) { log(severity, text); });
+    // A compiled behavior's model is a library version like a document; a document of the same
+    // name deployed beside it stays the library's version (the compiled one runs when asked by hash).
+    const auto compiled = compiled_->library();
+    for (const auto& name : compiled->names()) library_.add(compiled->find(name)->document_ptr());
   }
   for (const auto& name : library_.names()) hashes_[name] = model::document_hash(*library_.find(name));
   executive_.add_listener(*relay_);
@@ -269,16 +352,34 @@ engine::Preparation Onboard::prepare(Version version, const BehaviorOptions& opt
     const std::lock_guard lock(mutex_);
     behaviors = library_;
   }
-  return [version = std::move(version), behaviors = std::move(behaviors), registry = registry_, options, for_switch]() {
+  return [version = std::move(version), behaviors = std::move(behaviors), registry = registry_, options, for_switch,
+          compiled = compiled_]() {
     // On the worker thread: check and build while the running behavior keeps ticking.
-    const auto diagnostics = model::check(*version.document, *registry, behaviors.resolver(), {.warnings = false});
+    model::BuildOptions build{
+        .parameters = version.parameters, .inputs = options.inputs, .autonomy = options.autonomy, .breakpoints = {}};
+    const StateRegistry* states = registry.get();
+    StateRegistry with_manual_states;
+    if (compiled) {
+      if (auto behavior = compiled->find(version.document->name, version.hash)) {
+        return codegen::prepare(std::move(behavior), registry,
+                                {.build = std::move(build),
+                                 .compiled = compiled->library(),
+                                 .documents = behaviors.resolver(),
+                                 .check = true})();
+      }
+      // An edited version of a compiled behavior runs interpreted, with the state classes of the
+      // compiled one's manual sections.
+      if (const auto base = compiled->library()->find(version.document->name)) {
+        with_manual_states = base->states_with(*registry);
+        states = &with_manual_states;
+      }
+    }
+    const auto diagnostics = model::check(*version.document, *states, behaviors.resolver(), {.warnings = false});
     if (model::has_errors(diagnostics)) {
       throw LogicError(std::string(for_switch ? "" : "'" + version.document->name + "' ") +
                        "fails the consistency check: " + first_errors(diagnostics));
     }
-    model::BuildOptions build{
-        .parameters = version.parameters, .inputs = options.inputs, .autonomy = options.autonomy, .breakpoints = {}};
-    return engine::Prepared{model::build_behavior(*version.document, *registry, behaviors.resolver(), std::move(build)),
+    return engine::Prepared{model::build_behavior(*version.document, *states, behaviors.resolver(), std::move(build)),
                             version.document->name, version.id};
   };
 }

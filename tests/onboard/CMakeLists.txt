@@ -13,3 +13,12 @@ if(TARGET tandem)
                                     ${PROJECT_SOURCE_DIR})
   set_tests_properties(onboard.cli PROPERTIES LABELS onboard TIMEOUT 600)
 endif()
+# Compiled behaviors on the robot: tutorial 2's Patrol and its B', built for the code generation tests.
+if(TARGET tandem-onboard-tests AND TARGET tandem-codegen-patrol-v1 AND TARGET tandem-codegen-patrol-v2)
+  add_dependencies(tandem-onboard-tests tandem-codegen-patrol-v1 tandem-codegen-patrol-v2)
+  target_compile_definitions(tandem-onboard-tests PRIVATE
+    TANDEM_PATROL_V1="$<TARGET_FILE:tandem-codegen-patrol-v1>"
+    TANDEM_PATROL_V2="$<TARGET_FILE:tandem-codegen-patrol-v2>")
+else()
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/compiled_test.cpp PROPERTIES HEADER_FILE_ONLY ON)
+endif()

@@ -5,6 +5,8 @@
 // against its own version (or the whole document) and verifies the resulting hash before running.
 // Switches arrive the same way, against the running version. Nothing is trusted: every document is
 // parsed, checked and built onboard, on the executive's worker thread, while the robot keeps running.
+// Compiled behaviors (behavior plugins, docs/codegen.md) join the library with the models they
+// embed: a version whose hash is a compiled behavior's model runs compiled, any other interpreted.
 
 #include <filesystem>
 #include <functional>
@@ -28,6 +30,9 @@ struct Options {
   link::ServerOptions server{};
   /// Directories of behavior documents deployed with the robot (read at start-up).
   std::vector<std::filesystem::path> library{};
+  /// Behavior plugins deployed with the robot: files, or directories of them (read at start-up,
+  /// and again when a version is prepared and a plugin file appeared or changed since).
+  std::vector<std::filesystem::path> behavior_path{};
   engine::Options engine{};
   /// Where the onboard's own messages go (start-up, refused handshakes, link loss); stderr if empty.
   std::function<void(Severity, const std::string&)> log{};
@@ -59,6 +64,7 @@ private:
     std::vector<std::pair<std::string, Value>> parameters;
   };
   class Relay;
+  class Compiled;
 
   void on_message(const link::SessionInfo& session, link::Message message);
   void on_start(const link::SessionInfo& session, const link::Start& start);
@@ -72,6 +78,7 @@ private:
   std::shared_ptr<const StateRegistry> registry_;
   engine::Executive executive_;
   std::unique_ptr<Relay> relay_;
+  std::shared_ptr<Compiled> compiled_;  ///< shared with preparations on the worker thread
 
   mutable std::mutex mutex_;
   model::BehaviorSet library_;                 ///< deployed documents, plus versions started since
