@@ -225,11 +225,12 @@ describe('a behavior from nothing to a runtime switch', () => {
     expect(diff).toContain("~ /work: transition 'done': finished → report");
     await screenshot(page, '09-switch-review');
     await page.getByTestId('switch-send').click();
+    // switched: back at the running behavior, which says so
     await page.getByTestId('switch-result').waitFor({ timeout: 30_000 });
     expect(await page.getByTestId('switch-result').textContent()).toMatch(/^switched/);
-    await screenshot(page, '10-switch-done');
-    await page.getByTestId('switch-to-runtime').click();
     await dialog.waitFor({ state: 'detached' });
+    await page.getByTestId('runtime').waitFor();
+    await screenshot(page, '10-switch-done');
   });
 
   it('the locked state still runs in B\'; its outcome is held until unlocked, then the new state runs', async () => {

@@ -11,6 +11,22 @@ import type { Browser, Page } from 'playwright-core';
 import { client, launchBrowser, received, screenshot, Stack, type Client } from './harness';
 
 const DRILL = readFileSync(new URL('./fixtures/runtime_drill.yaml', import.meta.url), 'utf8');
+const TAKEOVER = `format: 1
+name: Takeover Drill
+description: Works, then asks before it finishes.
+author: the e2e test
+interface:
+  outcomes: [finished, failed]
+root:
+  container: state_machine
+  initial: work
+  states:
+    - name: work
+      implementation: Wait
+      parameters: {seconds: 0.2}
+      transitions: {done: finished}
+      autonomy: {done: full}
+`;
 
 let stack: Stack;
 let browser: Browser;
@@ -21,6 +37,7 @@ let otto: Client | undefined; // an operator who joins later
 beforeAll(async () => {
   stack = await new Stack().start();
   stack.writeLibraryFile('runtime_drill.yaml', DRILL);
+  stack.writeLibraryFile('takeover_drill.yaml', TAKEOVER);
   browser = await launchBrowser();
   sue = await client(browser, stack, 'supervisor');
   page = sue.page;
@@ -215,13 +232,40 @@ describe('runtime control', () => {
     await page.getByTestId('start-panel').waitFor();
   });
 
+  it('declining a request by modifying instead: lock, a state dropped onto the outcome, switch, unlock', async () => {
+    await page.getByTestId('start-behavior').selectOption('takeover_drill.yaml');
+    await page.getByTestId('start-autonomy').selectOption('high');
+    await page.getByTestId('start').click();
+    await page.getByTestId('request').waitFor({ timeout: 15_000 });
+    // one click locks the requesting state and opens it in the editor (the editor still holds the
+    // unswitched edit of the drill: discarding it is confirmed)
+    page.once('dialog', (d) => void d.accept());
+    await page.getByTestId('modify-/work').click();
+    await page.getByTestId('runtime-edit-banner').filter({ hasText: 'locked: /work' }).waitFor();
+    await expect.poll(() => page.getByTestId('state-name').inputValue()).toBe('work');
+    // one drag: a Wait from the library onto work's 'done' takes that outcome over
+    await page.getByTestId('library-Wait').dragTo(page.getByTestId('port-work-done'));
+    await page.getByTestId('state-wait').waitFor();
+    await page.getByTestId('switch-button').click();
+    await page.getByTestId('switch-verdict').filter({ hasText: 'accepts the new version' }).waitFor();
+    const diff = await page.getByTestId('switch-diff').textContent();
+    expect(diff).toContain('+ state /wait (Wait): done → finished');
+    expect(diff).toContain("~ /work: transition 'done': finished → wait");
+    expect(diff).toMatch(/~ \/work: autonomy 'done': full → (none|—|-)/);
+    await screenshot(page, 'runtime-11-takeover-review');
+    await page.getByTestId('switch-send').click();
+    await page.getByTestId('switch-result').filter({ hasText: '/work unlocked' }).waitFor({ timeout: 20_000 });
+    await expect.poll(status, { timeout: 10_000 }).toContain('finished: finished');
+    expect((await received(page, 'entered', '/wait')).length).toBe(1); // the new state ran
+  });
+
   it('link health: the robot goes away, the page says so', async () => {
     await expect.poll(() => page.getByTestId('heartbeat').getAttribute('class')).toContain('ok');
     stack.onboard!.kill('SIGKILL');
     await expect.poll(() => page.getByTestId('robot-link').getAttribute('data-state'), { timeout: 10_000 }).toBe('disconnected');
     expect(await page.getByTestId('station-link').getAttribute('data-state')).toBe('open'); // the station is still there
     await expect.poll(() => page.getByTestId('heartbeat').getAttribute('class'), { timeout: 10_000 }).not.toContain('ok');
-    await screenshot(page, 'runtime-11-robot-lost');
+    await screenshot(page, 'runtime-12-robot-lost');
     expect(sue.errors).toEqual([]);
   });
 });

@@ -26,8 +26,10 @@ import {
   setRemapping,
   setTransition,
   stateAt,
+  takeOverOutcome,
   uniqueName,
 } from '../src/model/document';
+import type { BehaviorDocument } from '../src/model/types';
 import { patrol } from './fixtures';
 
 describe('addressing', () => {
@@ -210,5 +212,70 @@ describe('the behavior', () => {
     expect(fileNameFor('Patrol Checkpoint')).toBe('patrol_checkpoint.yaml');
     expect(fileNameFor('InspectSite v2')).toBe('inspect_site_v2.yaml');
     expect(fileNameFor('!!!')).toBe('behavior.yaml');
+  });
+});
+
+// One checkpoint of the site patrol (docs/sim.md): go, lift, read, report, inside a state machine
+// whose outcomes are done and failed.
+function checkpoint(): BehaviorDocument {
+  return {
+    format: 1,
+    name: 'Patrol',
+    description: '',
+    author: '',
+    interface: { outcomes: ['done', 'failed'] },
+    root: {
+      container: 'state_machine',
+      initial: 'cp3',
+      states: [
+        {
+          name: 'cp3',
+          container: 'state_machine',
+          outcomes: ['done', 'failed'],
+          transitions: { done: 'done', failed: 'failed' },
+          initial: 'go',
+          states: [
+            { name: 'go', implementation: 'NavigateToCheckpoint', parameters: { checkpoint: 'cp3' }, transitions: { reached: 'lift', blocked: 'go', unreachable: 'failed' }, autonomy: { reached: 'off', blocked: 'low', unreachable: 'high' } },
+            { name: 'lift', implementation: 'PositionArm', parameters: { height: 1.6 }, transitions: { done: 'read', failed: 'failed' }, autonomy: { done: 'high', failed: 'high' } },
+            { name: 'read', implementation: 'MeasureGauge', parameters: { checkpoint: 'cp3' }, transitions: { done: 'done', failed: 'failed' } },
+          ],
+        },
+      ],
+    },
+  };
+}
+
+describe('a new state taking over an outcome', () => {
+  it('instead of failing the container: it leads on through the container outcome of its own name, with the shared parameters', () => {
+    const { doc, name } = takeOverOutcome(checkpoint(), ['cp3'], 'go', 'unreachable', { kind: 'implementation', implementation: 'SkipCheckpoint' }, ['done'], ['checkpoint', 'reason']);
+    expect(name).toBe('skip_checkpoint');
+    const v = container(doc, ['cp3']);
+    expect(v.states.find((s) => s.name === 'go')).toMatchObject({ transitions: { reached: 'lift', blocked: 'go', unreachable: 'skip_checkpoint' }, autonomy: { reached: 'off', blocked: 'low' } });
+    expect(v.states.find((s) => s.name === 'go')!.autonomy).not.toHaveProperty('unreachable');
+    expect(v.states.find((s) => s.name === name)).toMatchObject({ implementation: 'SkipCheckpoint', parameters: { checkpoint: 'cp3' }, transitions: { done: 'done' } });
+    expect(v.body.initial).toBe('go');
+  });
+
+  it('between two states: it goes where the outcome went', () => {
+    const { doc, name } = takeOverOutcome(checkpoint(), ['cp3'], 'lift', 'done', { kind: 'implementation', implementation: 'SetFlippers' }, ['done'], ['deployed'], [200, 300]);
+    const v = container(doc, ['cp3']);
+    expect(v.states.find((s) => s.name === 'lift')).toMatchObject({ transitions: { done: name, failed: 'failed' }, autonomy: { failed: 'high' } });
+    expect(v.states.find((s) => s.name === name)).toEqual({ name: 'set_flippers', implementation: 'SetFlippers', transitions: { done: 'read' }, position: [200, 300] });
+  });
+
+  it('an outcome that led nowhere leaves the new state unconnected; a container outcome it lacks leads to the old target', () => {
+    let d = setTransition(checkpoint(), ['cp3'], 'read', 'failed', undefined);
+    const a = takeOverOutcome(d, ['cp3'], 'read', 'failed', { kind: 'implementation', implementation: 'Log' }, ['done'], ['text']);
+    expect(container(a.doc, ['cp3']).states.find((s) => s.name === 'log')).toEqual({ name: 'log', implementation: 'Log' });
+    d = checkpoint();
+    const b = takeOverOutcome(d, ['cp3'], 'go', 'unreachable', { kind: 'implementation', implementation: 'Decision' }, ['left', 'right'], []);
+    expect(container(b.doc, ['cp3']).states.find((s) => s.name === 'decision')!.transitions).toEqual({ left: 'failed', right: 'failed' });
+  });
+
+  it('is refused inside a concurrency container and for a state that is not there', () => {
+    const d = addState(checkpoint(), [], { kind: 'container', container: 'concurrency' }).doc;
+    const c = addState(d, ['concurrent'], { kind: 'implementation', implementation: 'Wait' }).doc;
+    expect(() => takeOverOutcome(c, ['concurrent'], 'wait', 'done', { kind: 'implementation', implementation: 'Log' }, ['done'], [])).toThrow(EditError);
+    expect(() => takeOverOutcome(checkpoint(), ['cp3'], 'nope', 'done', { kind: 'implementation', implementation: 'Log' }, ['done'], [])).toThrow(/no state 'nope'/);
   });
 });

@@ -9,7 +9,7 @@ import * as doc from '../model/document';
 import { diffDocuments, type DocumentDiff } from '../model/diff';
 import { canRedo, canUndo, push, redo, startHistory, undo, type History } from '../model/history';
 import type { Resolver } from '../model/interface';
-import { apply, initialRuntime, logLine, setStructure, type RuntimeState } from '../model/runtime';
+import { activeLeaves, apply, deepest, initialRuntime, logLine, setStructure, type RuntimeState } from '../model/runtime';
 import { applyTelemetry, type Telemetry } from '../model/site';
 import type { AutonomyLevel, BehaviorDocument, Diagnostic, Json, StateLibrary } from '../model/types';
 import { Store } from './store';
@@ -41,7 +41,7 @@ export interface SwitchPreview {
   diff: DocumentDiff;
   /** locked states of B that B' lacks or changed the implementation of */
   lockProblems: string[];
-  phase: 'review' | 'sending' | 'done' | 'failed';
+  phase: 'review' | 'sending' | 'failed';
   result?: string;
 }
 
@@ -59,6 +59,8 @@ export interface EditorState {
   mode: 'library' | 'runtime';
   /** runtime modification: the running version B this edit started from */
   runtimeBase?: { behavior: number; document: BehaviorDocument };
+  /** the state the runtime modification locked itself: unlocked after the switch */
+  autoLocked?: string;
   conflict?: Conflict;
   switchPreview?: SwitchPreview;
   clipboard?: doc.Clipboard;
@@ -103,6 +105,8 @@ export class Session {
   });
   readonly editor = new Store<EditorState>(this.freshEditor(doc.newDocument()));
   readonly runtime = new Store<RuntimeState>(initialRuntime());
+  /** The outcome of the last switch, shown above the running behavior. */
+  readonly lastSwitch = new Store<{ ok: boolean; text: string; at: number } | undefined>(undefined);
   /** The latest value of each telemetry topic the robot publishes (the simulated site's, ...). */
   readonly telemetry = new Store<Telemetry>({});
   api?: StationApi;
@@ -594,7 +598,8 @@ export class Session {
   }
 
   /** Runtime modification: the running version into the editor, to be changed and switched to. */
-  async editRunning(): Promise<boolean> {
+  /** `lock`: the state to lock when nothing is locked yet (else the active state). */
+  async editRunning(lock?: string): Promise<boolean> {
     if (!this.confirmDiscard()) return false;
     await this.fetchStructure();
     const d = this.structureDocument;
@@ -603,13 +608,28 @@ export class Session {
       this.toast('error', 'the station does not know the running version yet');
       return false;
     }
+    // Nothing locked yet: the active state is locked first (a switch needs a lock), and unlocked
+    // again once the switch happened: lock, switch, unlock, as one action of the operator's.
+    let autoLocked: string | undefined;
+    if (!rt.locked.length) {
+      const leaf = lock ?? (rt.focus && rt.active.includes(rt.focus) && rt.focus !== '/' ? rt.focus : deepest(activeLeaves(rt.active).filter((p) => p !== '/')));
+      if (!leaf) {
+        this.toast('error', 'no active state to lock');
+        return false;
+      }
+      const f = await this.lock(leaf);
+      if (!f?.accepted) return false;
+      autoLocked = leaf;
+    }
+    const locked = this.runtime.get().locked.length ? this.runtime.get().locked : autoLocked ? [autoLocked] : [];
     const entry = this.state.get().library.find((e) => e.name === d.name);
-    const lockedLeaf = rt.locked[rt.locked.length - 1];
+    const lockedLeaf = locked[locked.length - 1];
     const path = lockedLeaf ? doc.deepestContainer(d, lockedLeaf) : [];
     this.editor.set(
       this.freshEditor(d, {
         mode: 'runtime',
         runtimeBase: { behavior: rt.behavior, document: d },
+        autoLocked,
         file: entry?.file,
         version: undefined,
         path,
@@ -621,8 +641,11 @@ export class Session {
   }
 
   leaveRuntimeEdit() {
-    this.editor.update({ mode: 'library', runtimeBase: undefined, switchPreview: undefined });
+    // left without switching: what the modification locked itself is unlocked again
+    const unlock = this.editor.get().autoLocked;
+    this.editor.update({ mode: 'library', runtimeBase: undefined, switchPreview: undefined, autoLocked: undefined });
     this.setView('runtime');
+    if (unlock) void this.unlock(unlock);
   }
 
   /** The switch button: the checker's verdict and the diff B -> B', before anything is sent. */
@@ -662,13 +685,20 @@ export class Session {
     const result = ok
       ? `switched: the robot runs the new version (behavior ${r.body.behavior}, ${r.body.operations} patch operation${r.body.operations === 1 ? '' : 's'})`
       : `not switched: ${r.body.reason || r.body.error || 'status ' + r.status}${r.body.diagnostics?.length ? ' — ' + r.body.diagnostics.map((d) => `${d.path}: ${d.message}`).join('; ') : ''}`;
-    this.editor.update({ switchPreview: { ...p, phase: ok ? 'done' : 'failed', result } });
     this.runtime.set((s) => logLine(s, ok ? 'info' : 'error', result, 'ui'));
-    if (ok) {
-      this.editor.set((e) => ({ ...e, runtimeBase: { behavior: Number(r.body.behavior ?? 0), document: p.next }, saved: e.saved }));
-      void this.fetchStructure();
+    if (!ok) {
+      this.editor.update({ switchPreview: { ...p, phase: 'failed', result } });
+      return false;
     }
-    return ok;
+    // Switched: back to the running behavior, the result above it. The document in the editor is
+    // what runs now: nothing of it is lost when it is replaced.
+    const unlock = this.editor.get().autoLocked;
+    this.editor.set((e) => ({ ...e, runtimeBase: { behavior: Number(r.body.behavior ?? 0), document: p.next }, saved: JSON.stringify(p.next), switchPreview: undefined, autoLocked: undefined }));
+    this.lastSwitch.set({ ok: true, text: result + (unlock ? `; ${unlock} unlocked` : ''), at: Date.now() });
+    this.leaveRuntimeEdit();
+    void this.fetchStructure();
+    if (unlock) await this.unlock(unlock);
+    return true;
   }
 
   closeSwitch() {

@@ -226,6 +226,42 @@ export function addState(
   return { doc: out, name: chosen };
 }
 
+/**
+ * A new state takes over an outcome (a library state dropped onto an outcome's port): the outcome
+ * leads to it, without the autonomy it required (that guarded where it led before), and the new
+ * state goes on where the outcome went: each of its outcomes leads to the old target, or, when
+ * the old target finished the container, to the container's outcome of its own name if there is
+ * one. Parameters the new state shares by name with the old one are copied (the same checkpoint,
+ * the same device). `outcomes` and `parameters` are the new state's, from the state library.
+ */
+export function takeOverOutcome(
+  doc: BehaviorDocument,
+  path: ContainerPath,
+  from: string,
+  outcome: string,
+  what: NewState,
+  outcomes: string[],
+  parameters: string[],
+  position?: Position,
+): { doc: BehaviorDocument; name: string } {
+  const v = container(doc, path);
+  if (v.kind === 'concurrency') throw new EditError('children of a concurrency container have no transitions: use its conditions');
+  const source = v.states.find((s) => s.name === from);
+  if (!source) throw new EditError(`no state '${from}' here`);
+  const old = source.transitions?.[outcome];
+  const shared: Record<string, Json> = {};
+  for (const p of parameters) if (source.parameters && p in source.parameters) shared[p] = clone(source.parameters[p]);
+  const seeded: NewState = what.kind === 'implementation' ? { ...what, parameters: { ...shared, ...(what.parameters ?? {}) } } : what;
+  const added = addState(doc, path, seeded, position);
+  let d = setTransition(added.doc, path, from, outcome, added.name);
+  d = setAutonomy(d, path, from, outcome, undefined);
+  if (old !== undefined) {
+    const finishes = v.outcomes.includes(old);
+    for (const o of outcomes) d = setTransition(d, path, added.name, o, finishes && v.outcomes.includes(o) ? o : old);
+  }
+  return { doc: d, name: added.name };
+}
+
 export function renameState(doc: BehaviorDocument, path: ContainerPath, from: string, to: string): BehaviorDocument {
   if (from === to) return doc;
   if (!isIdentifier(to)) throw new EditError(`'${to}' is no identifier: letters, digits and '_', not starting with a digit`);

@@ -176,8 +176,8 @@ export function SwitchDialog({ session }: { session: Session }) {
   const blocked = !p.check || !p.check.ok || p.lockProblems.length > 0 || p.diff.changes.length === 0;
   return (
     <Dialog title={`Switch '${p.base.name}' to the new version`} onClose={() => p.phase !== 'sending' && session.closeSwitch()} testId="switch-dialog">
-      {p.phase === 'done' || p.phase === 'failed' ? (
-        <div className={`verdict ${p.phase === 'done' ? 'ok' : 'bad'}`} data-testid="switch-result">
+      {p.phase === 'failed' ? (
+        <div className="verdict bad" data-testid="switch-result">
           {p.result}
         </div>
       ) : !p.check && !p.checkError ? (
@@ -208,17 +208,11 @@ export function SwitchDialog({ session }: { session: Session }) {
       <DiffList diff={p.diff} testId="switch-diff" />
       <div className="buttons">
         <button disabled={p.phase === 'sending'} onClick={() => session.closeSwitch()} data-testid="switch-close">
-          {p.phase === 'done' ? 'Close' : 'Cancel'}
+          {p.phase === 'failed' ? 'Close' : 'Cancel'}
         </button>
-        {p.phase === 'done' ? (
-          <button className="primary" onClick={() => session.leaveRuntimeEdit()} data-testid="switch-to-runtime">
-            Back to runtime
-          </button>
-        ) : (
-          <button className="primary" disabled={blocked || p.phase === 'sending' || !session.can('supervisor')} onClick={() => void session.sendSwitch()} data-testid="switch-send">
-            {p.phase === 'sending' ? 'Switching…' : 'Switch now'}
-          </button>
-        )}
+        <button className="primary" disabled={blocked || p.phase !== 'review' || !session.can('supervisor')} onClick={() => void session.sendSwitch()} data-testid="switch-send" autoFocus>
+          {p.phase === 'sending' ? 'Switching…' : 'Switch now'}
+        </button>
       </div>
     </Dialog>
   );

@@ -57,6 +57,8 @@ export interface CanvasProps {
   onReconnect?: (edgeId: string, c: { source: string; sourceHandle: string | null; target: string }) => void;
   onOpen?: (name: string) => void;
   onDrop?: (payload: string, position: Position) => void;
+  /** a library state dropped onto an outcome's port: it takes the outcome over */
+  onDropOnOutcome?: (payload: string, state: string, outcome: string, position: Position) => void;
   onPort?: (path: string, outcome: string) => void;
   onNoteText?: (index: number, text: string) => void;
   /** tells the parent how to run an automatic layout of what is shown (with measured sizes) */
@@ -302,7 +304,9 @@ export function Canvas(props: CanvasProps) {
           if (!payload || mode !== 'edit') return;
           e.preventDefault();
           const p = flow.screenToFlowPosition({ x: e.clientX, y: e.clientY });
-          props.onDrop?.(payload, [p.x, p.y]);
+          const port = (e.target as HTMLElement).closest?.('[data-port-outcome]') as HTMLElement | null;
+          if (port && props.onDropOnOutcome) props.onDropOnOutcome(payload, port.dataset.portState!, port.dataset.portOutcome!, [p.x - 80, p.y + 60]);
+          else props.onDrop?.(payload, [p.x, p.y]);
         }}
       >
         <ReactFlow

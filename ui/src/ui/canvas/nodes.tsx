@@ -89,6 +89,8 @@ export const StateNodeView = memo(function StateNodeView({ data, selected }: Nod
               key={p.name}
               className={pcls}
               data-testid={`port-${data.name}-${p.name}`}
+              data-port-state={data.name}
+              data-port-outcome={p.name}
               title={`${p.name}${p.autonomy ? ` — needs autonomy above ${p.autonomy}` : ' — taken alone'}${p.target ? ` → ${p.target}` : ''}`}
               onClick={run && o.active && ctx.onPort ? () => ctx.onPort!(data.path, p.name) : undefined}
             >

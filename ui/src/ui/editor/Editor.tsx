@@ -5,14 +5,14 @@ import { useCallback, useEffect, useMemo, useRef } from 'react';
 import { ReactFlowProvider, useReactFlow } from '@xyflow/react';
 import * as d from '../../model/document';
 import { INITIAL_ID } from '../../model/graph';
-import type { BehaviorDocument, Position } from '../../model/types';
+import type { BehaviorDocument, Position, StateEntry } from '../../model/types';
 import type { Session } from '../../app/session';
 import { useStore } from '../../app/store';
 import { Canvas } from '../canvas/Canvas';
 import { Inspector } from './Inspector';
 import { LibraryPanel } from './LibraryPanel';
 import { canRedo, canUndo } from '../../model/history';
-import { interfaceOf } from '../../model/interface';
+import { interfaceOf, parametersOf } from '../../model/interface';
 
 /** The first place at or to the right of `p` where a new state covers no other. */
 function freeSpot(taken: Position[], p: Position): Position {
@@ -92,6 +92,31 @@ function EditorBody({ session }: { session: Session }) {
       }
     },
     [flow, path, session, view],
+  );
+
+  // A library state dropped onto an outcome's port takes that outcome over (document.takeOverOutcome).
+  const takeOver = useCallback(
+    (what: d.NewState, from: string, outcome: string, position: Position) => {
+      const probe: StateEntry =
+        what.kind === 'implementation' ? { name: 'new', implementation: what.implementation } : what.kind === 'behavior' ? { name: 'new', behavior: what.behavior } : { name: 'new', container: what.container, outcomes: ['finished'] };
+      const r = session.resolver();
+      const outcomes = interfaceOf(probe, r).outcomes;
+      const parameters = parametersOf(probe, r).map((p) => p.name);
+      const taken = freeSpot(flow.getNodes().filter((n) => n.type === 'state' || n.type === 'outcome').map((n) => [n.position.x, n.position.y]), position);
+      let name = '';
+      if (
+        session.edit((x) => {
+          const t = d.takeOverOutcome(x, path, from, outcome, what, outcomes, parameters, taken);
+          name = t.name;
+          return t.doc;
+        })
+      ) {
+        session.select(['s:' + name]);
+        session.revealNode('s:' + name);
+        session.toast('info', `${name} takes over ${from}.${outcome}`);
+      }
+    },
+    [flow, path, session],
   );
 
   const copy = useCallback(() => {
@@ -281,6 +306,7 @@ function EditorBody({ session }: { session: Session }) {
             onDelete={removeSelected}
             onOpen={(name) => session.openContainer([...path, name])}
             onDrop={(payload, pos) => addAt(JSON.parse(payload) as d.NewState, pos)}
+            onDropOnOutcome={(payload, state, outcome, pos) => takeOver(JSON.parse(payload) as d.NewState, state, outcome, pos)}
             onNoteText={(index, text) => session.edit((x) => d.setNote(x, path, index, { text }))}
           />
         ) : (

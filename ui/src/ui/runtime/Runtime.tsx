@@ -39,6 +39,7 @@ function RuntimeBody({ session }: { session: Session }) {
   const rt = useStore(session.runtime);
   const s = useStore(session.state);
   const site = useStore(session.telemetry)[SITE_TOPIC] !== undefined;
+  const lastSwitch = useStore(session.lastSwitch);
   const running = rt.behavior !== 0;
   const doc = session.structureDocument && rt.structureBehavior === rt.behavior ? session.structureDocument : undefined;
   const operator = session.can('operator');
@@ -188,9 +189,9 @@ function RuntimeBody({ session }: { session: Session }) {
               ■ Preempt
             </button>
             <button
-              disabled={!supervisor || rt.locked.length === 0}
+              disabled={!supervisor}
               data-testid="edit-running"
-              title={rt.locked.length ? 'Edit the running behavior, then switch to the new version' : 'Lock a state first: a switch needs a lock'}
+              title={rt.locked.length ? 'Edit the running behavior, then switch to the new version' : 'Locks the active state, then edit the running behavior and switch to the new version (the lock is released after the switch)'}
               onClick={() => void session.editRunning()}
             >
               ✎ Modify running behavior
@@ -203,6 +204,15 @@ function RuntimeBody({ session }: { session: Session }) {
       </div>
 
       <div className="requests">
+        {lastSwitch && (
+          <div className={`switch-bar ${lastSwitch.ok ? 'ok' : 'bad'}`} data-testid="switch-result">
+            <span>{lastSwitch.text}</span>
+            <span style={{ flex: 1 }} />
+            <button onClick={() => session.lastSwitch.set(undefined)} title="Dismiss">
+              ✕
+            </button>
+          </div>
+        )}
         {requests.map(([path, r]) => (
           <div className="request-bar" key={path} data-testid="request">
             <span>
@@ -213,6 +223,9 @@ function RuntimeBody({ session }: { session: Session }) {
             <span style={{ flex: 1 }} />
             <button className="primary big" disabled={!operator} onClick={() => void session.confirm(path, r.outcome)} data-testid={`confirm-${path}`}>
               ✔ Confirm {r.outcome}
+            </button>
+            <button disabled={!supervisor} onClick={() => void session.editRunning(path)} data-testid={`modify-${path}`} title={`Lock ${path} where it is and change the running behavior instead`}>
+              ✎ Modify instead
             </button>
           </div>
         ))}
@@ -349,6 +362,8 @@ function StartPanel({ session }: { session: Session }) {
   const [autonomy, setAutonomy] = useState<AutonomyLevel>('low');
   const [busy, setBusy] = useState(false);
   useEffect(() => setValues({}), [chosen]);
+  // what others saved meanwhile can be started too
+  useEffect(() => void session.refreshLibrary(), [session]);
   const supervisor = session.can('supervisor');
   return (
     <div className="start" data-testid="start-panel">
