@@ -104,6 +104,13 @@ struct Source {
   return out;
 }
 
+/// Whether the robot refused a start because its version is not the one the station thought (it
+/// has none, the patch does not apply to it, or what it built has another hash): it then asks for
+/// the whole document (src/onboard/onboard.cpp). Other refusals would only come again.
+[[nodiscard]] bool asks_for_the_whole_document(const std::string& reason) {
+  return reason.find("the whole document") != std::string::npos;
+}
+
 [[nodiscard]] Value feedback_json(const link::CommandFeedback& f) {
   return {{"command", f.command}, {"accepted", f.accepted}, {"reason", f.reason}};
 }
@@ -396,7 +403,7 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
   if (!connected_) {
     return respond(HttpResponse::error(503, "the station is not connected to the robot: " + last_link_event_));
   }
-  const Sent record{document, parameters};
+  const Sent record{document, parameters, start.autonomy};
   const auto answer_with = [this](std::string sent, std::size_t operations, std::string hash, bool retried) {
     return [this, sent, operations, hash, retried](const link::CommandFeedback& f, const std::optional<link::Message>&,
                                                    Respond respond) {
@@ -409,10 +416,12 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
       respond(HttpResponse::json(f.accepted ? 200 : 409, j));
     };
   };
-  const auto whole = [this, start, record, json, answer_with](
+  const auto whole = [this, start, record, json, answer_with, sent, operations](
                          const link::CommandFeedback& f, const std::optional<link::Message>& reply, Respond respond) {
     // The robot's version was not the one the station thought: send the whole document once.
-    if (!connected_) return answer_with("patch", 0, start.hash, false)(f, reply, std::move(respond));
+    if (!connected_ || !asks_for_the_whole_document(f.reason)) {
+      return answer_with(sent, operations, start.hash, false)(f, reply, std::move(respond));
+    }
     log(Severity::info, "station: the robot refused the start of '" + start.behavior + "' against its version (" +
                             f.reason + "); sending the whole document");
     link::Start again = start;
@@ -479,7 +488,7 @@ void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
         j["patch"] = patch;
         r(HttpResponse::json(f.accepted ? 200 : 409, j));
       });
-  sent_[sid] = {std::make_shared<const model::Document>(s.parsed.document), {}};
+  sent_[sid] = {std::make_shared<const model::Document>(s.parsed.document), {}, std::nullopt};
 }
 
 void Station::Impl::command_route(const HttpRequest& request, link::Role role, Respond respond) {

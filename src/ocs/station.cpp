@@ -294,10 +294,11 @@ void Station::Impl::on_robot_message(link::Message message) {
   const Mirror::Effect effect = mirror_.apply(message);
   if (const auto* st = std::get_if<link::Status>(&message);
       st && (st->kind == link::StatusKind::started || st->kind == link::StatusKind::switched)) {
-    if (const auto it = sent_.find(st->command);
-        it != sent_.end() && it->second.document &&
-        model::behavior_id_of(model::document_hash(*it->second.document)) == st->behavior) {
-      adopt_structure(it->second.document, it->second.parameters);
+    if (const auto it = sent_.find(st->command); it != sent_.end()) {
+      if (it->second.document && model::behavior_id_of(model::document_hash(*it->second.document)) == st->behavior) {
+        adopt_structure(it->second.document, it->second.parameters);
+      }
+      if (it->second.autonomy && st->kind == link::StatusKind::started) mirror_.set_autonomy(*it->second.autonomy);
     }
   }
   server_->broadcast(annotated(shown));
@@ -425,9 +426,10 @@ void Station::Impl::forward(const link::SessionInfo& session, CommandId command,
   // A version sent whole is known at once: the mirror needs no structure request for it.
   const auto remember = [&](const Value& json) {
     model::ParseResult parsed = model::document_from_json(json);
-    if (parsed.ok()) sent_[sid] = {std::make_shared<const model::Document>(std::move(parsed.document)), {}};
+    if (parsed.ok()) sent_[sid].document = std::make_shared<const model::Document>(std::move(parsed.document));
   };
   if (const auto* start = std::get_if<link::Start>(&message)) {
+    sent_[sid].autonomy = start->autonomy;
     if (const auto* d = std::get_if<link::Document>(&start->revision)) remember(d->content);
   } else if (const auto* sw = std::get_if<link::Switch>(&message)) {
     if (const auto* d = std::get_if<link::Document>(&sw->revision)) {

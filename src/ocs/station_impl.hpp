@@ -57,10 +57,12 @@ private:
     HttpAnswer answer;
     std::optional<link::Message> reply;
   };
-  /// A version the station sent (start or switch): its structure needs no request.
+  /// A version the station sent (start or switch): its structure needs no request, and the
+  /// initial autonomy level a start asked for is known before the robot's next heartbeat says it.
   struct Sent {
-    std::shared_ptr<const model::Document> document;
+    std::shared_ptr<const model::Document> document;  ///< nullptr: not known (a start by name)
     std::vector<std::pair<std::string, Value>> parameters;
+    std::optional<Autonomy> autonomy;
   };
 
   // ---- station.cpp: the robot's side ----
