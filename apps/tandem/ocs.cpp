@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "app.hpp"
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/link/auth.hpp"
 #include "tandem/ocs/station.hpp"
 
@@ -27,6 +28,7 @@ struct OcsArgs {
   std::string tokens;
   std::string library;
   std::vector<std::string> robot_libraries;
+  std::vector<std::string> behavior_paths;
   std::string ui;
   std::string name = "ocs";
   int resync_after = 2;
@@ -38,6 +40,8 @@ int run_ocs(const OcsArgs& args, const Shared& shared) {
   options.resync_after = args.resync_after;
   options.library = args.library;
   for (const auto& l : args.robot_libraries) options.robot_library.emplace_back(l);
+  options.behavior_path = codegen::behavior_search_path(
+      std::vector<std::filesystem::path>(args.behavior_paths.begin(), args.behavior_paths.end()));
   options.server.address = args.address;
   options.server.port = static_cast<std::uint16_t>(args.port);
   options.server.ui = args.ui;
@@ -128,6 +132,8 @@ void add_ocs(CLI::App& app, Shared& shared) {
   cmd->add_option("--library", args->library, "Directory of behavior documents (created when missing)")->required();
   cmd->add_option("--robot-library", args->robot_libraries,
                   "A copy of the documents deployed with the robot: starts then send patches against them");
+  cmd->add_option("--behavior-path", args->behavior_paths,
+                  "The robot's behavior plugins (compiled behaviors), file or directory; also TANDEM_BEHAVIOR_PATH");
   cmd->add_option("--ui", args->ui, "Directory of the built browser UI to serve (e.g. ui/dist)");
   cmd->add_option("--name", args->name, "The station's name, in its hello to the robot and in logs");
   cmd->add_option("--resync-after", args->resync_after,

@@ -13,5 +13,5 @@ add_library(tandem_ocs
   structure.cpp
 )
 add_library(Tandem::ocs ALIAS tandem_ocs)
-target_link_libraries(tandem_ocs PUBLIC tandem_link tandem_model Threads::Threads PRIVATE Boost::headers)
+target_link_libraries(tandem_ocs PUBLIC tandem_link tandem_model Threads::Threads PRIVATE tandem_codegen Boost::headers)
 target_compile_definitions(tandem_ocs PRIVATE BOOST_ASIO_NO_DEPRECATED BOOST_BEAST_USE_STD_STRING_VIEW)

@@ -199,7 +199,19 @@ HttpResponse Station::Impl::library_route(const HttpRequest& request, link::Role
     if (method != "GET") return HttpResponse::error(405, method + " is not allowed on /api/library");
     Value files = Value::array();
     for (const auto& e : library_.list()) files.push_back(entry_json(e));
-    return HttpResponse::json(200, {{"directory", library_.directory().string()}, {"files", std::move(files)}});
+    Value compiled = Value::array();
+    if (compiled_) {
+      for (const auto& name : compiled_->names()) {
+        const auto b = compiled_->find(name);
+        compiled.push_back({{"name", b->name()},
+                            {"hash", b->hash()},
+                            {"plugin", b->plugin().file().string()},
+                            {"document", model::to_json(b->document())}});
+      }
+    }
+    return HttpResponse::json(
+        200,
+        {{"directory", library_.directory().string()}, {"files", std::move(files)}, {"compiled", std::move(compiled)}});
   }
   const std::string file = request.path.substr(std::string_view("/api/library/").size());
   if (!is_library_file_name(file)) {
@@ -354,9 +366,17 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
       return respond(
           HttpResponse::error(404, "the library has no behavior '" + body["behavior"].get<std::string>() + "'"));
     }
+  } else if (body.contains("compiled") && body["compiled"].is_string()) {
+    const auto behavior = compiled_ ? compiled_->find(body["compiled"].get<std::string>()) : nullptr;
+    if (!behavior) {
+      return respond(HttpResponse::error(404, "the station knows no compiled behavior '" +
+                                                  body["compiled"].get<std::string>() + "' (give --behavior-path)"));
+    }
+    document = behavior->document_ptr();
   } else {
-    return respond(
-        HttpResponse::error(400, "name what to start: \"file\" (of the library) or \"behavior\" (its name)"));
+    return respond(HttpResponse::error(400,
+                                       "name what to start: \"file\" (of the library), \"behavior\" (its name) or "
+                                       "\"compiled\" (a compiled behavior)"));
   }
   model::ParseResult parsed;
   parsed.document = *document;

@@ -28,6 +28,21 @@ Station::Impl::Impl(std::shared_ptr<const StateRegistry> registry, StationOption
   for (const auto& dir : options_.robot_library) {
     for (const auto& d : robot_library_.load_directory(dir)) log(d.severity, "robot library: " + model::format(d));
   }
+  if (!options_.behavior_path.empty()) {
+    auto compiled = std::make_shared<codegen::CompiledLibrary>();
+    const codegen::BehaviorReport report = compiled->load(options_.behavior_path);
+    for (const auto& f : report.failed) log(Severity::error, f.error);
+    for (const auto& w : report.warnings) log(Severity::warning, w);
+    auto states = std::make_shared<StateRegistry>(*registry_);
+    for (const auto& name : compiled->register_states(*states)) {
+      log(Severity::warning,
+          "state '" + name + "' of a behavior plugin is in the state library already; that one is listed");
+    }
+    registry_ = std::move(states);
+    // As on the robot: a document of the same name in the robot's library stays its version.
+    for (const auto& name : compiled->names()) (void)robot_library_.add(compiled->find(name)->document_ptr());
+    compiled_ = std::move(compiled);
+  }
   ServerOptions server = options_.server;
   server.robot_name = [this] {
     const std::lock_guard lock(mutex_);

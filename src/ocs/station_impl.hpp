@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/link/dedup.hpp"
 #include "tandem/model/resolver.hpp"
 #include "tandem/ocs/library.hpp"
@@ -108,10 +109,11 @@ private:
 
   void log(Severity severity, const std::string& text) const;
 
-  const std::shared_ptr<const StateRegistry> registry_;
+  std::shared_ptr<const StateRegistry> registry_;  ///< with the manual states of compiled_
   const StationOptions options_;
   Library library_;
-  model::BehaviorSet robot_library_;
+  model::BehaviorSet robot_library_;  ///< with the models of compiled_
+  std::shared_ptr<const codegen::CompiledLibrary> compiled_;
 
   mutable std::mutex mutex_;
   Mirror mirror_;

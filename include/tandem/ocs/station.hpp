@@ -42,6 +42,11 @@ struct StationOptions {
   /// a start from the library then sends only a JSON Patch against the robot's version. Without
   /// them the whole document is sent. Either way the robot verifies the hash.
   std::vector<std::filesystem::path> robot_library;
+  /// Behavior plugins (compiled behaviors) deployed with the robot (the onboard's
+  /// --behavior-path), when the station has a copy: listed beside the documents with their models
+  /// (the editor opens them as models), their manual-section states join the state library, and a
+  /// start of one sends only its name and its model's hash. Kept loaded while the station runs.
+  std::vector<std::filesystem::path> behavior_path;
   /// Heartbeats in a row whose checksum disagrees before the mirror resynchronises.
   int resync_after = 2;
   /// How long an HTTP request waits for the robot's feedback (start, switch, command).
