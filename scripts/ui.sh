@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The browser UI (ui/, docs/ui.md). Usage: scripts/ui.sh build|test
+# The browser UI (ui/, docs/ui.md). Usage: scripts/ui.sh build|test|fig5
 # build  installs ui/node_modules from the committed lock file (npm ci) when it is missing or
 #        was installed from another lock file, type-checks, and builds ui/dist/ (tandem ocs --ui)
 # test   builds, runs the Vitest unit tests, then the end-to-end tests: headless Chromium
 #        (/usr/bin/chromium, or $CHROMIUM) against a real `tandem onboard` and `tandem ocs`
 #        (build/bin/tandem, or $TANDEM_BIN). Screenshots go to build/ui-artifacts/ (or
 #        $TANDEM_UI_ARTIFACTS), failures' screenshots too.
+# fig5   builds, then plays the paper's Fig. 5 through the browser against `tandem demo` (the
+#        simulated site), prints the operator's actions per step, keeps screenshots of the site view.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -44,27 +46,40 @@ build() {
   (cd ui && npx --no-install vite build --logLevel warn)
 }
 
-test_ui() {
-  build
+browser_env() {
   local bin=${TANDEM_BIN:-$root/build/bin/tandem}
   [ -x "$bin" ] || die "no $bin: build the C++ tree first (scripts/build.sh release), or set TANDEM_BIN"
   local browser=${CHROMIUM:-/usr/bin/chromium}
   [ -x "$browser" ] || die "no $browser: scripts/setup.sh installs Debian's chromium (or set CHROMIUM)"
   export TANDEM_BIN=$bin CHROMIUM=$browser
   export TANDEM_UI_ARTIFACTS=${TANDEM_UI_ARTIFACTS:-$root/build/ui-artifacts}
+}
+
+test_ui() {
+  build
+  browser_env
   rm -rf "$TANDEM_UI_ARTIFACTS"
   echo "ui.sh: unit tests (Vitest)"
   (cd ui && npx --no-install vitest run --reporter=dot)
-  echo "ui.sh: end-to-end tests (headless Chromium, $bin)"
+  echo "ui.sh: end-to-end tests (headless Chromium, $TANDEM_BIN)"
   (cd ui && npx --no-install vitest run --config vitest.e2e.config.ts)
   echo "ui.sh: screenshots in $TANDEM_UI_ARTIFACTS"
+}
+
+fig5() {
+  build
+  browser_env
+  echo "ui.sh: Fig. 5 through the browser against tandem demo ($TANDEM_BIN)"
+  (cd ui && npx --no-install vitest run --config vitest.demo.config.ts)
+  echo "ui.sh: screenshots in $TANDEM_UI_ARTIFACTS (fig5-*.png)"
 }
 
 case "${1:-}" in
   build) build ;;
   test) test_ui ;;
+  fig5) fig5 ;;
   *)
-    echo "usage: scripts/ui.sh build|test" >&2
+    echo "usage: scripts/ui.sh build|test|fig5" >&2
     exit 2
     ;;
 esac

@@ -134,6 +134,54 @@ export class Stack {
   }
 }
 
+/**
+ * The paper's demo as a person starts it: `tandem demo` (the onboard on the simulated site with
+ * the Fig. 5 timeline, the station serving the built UI), on a free port, at `timeScale` simulated
+ * seconds per real second. The address and the token are read from what it prints.
+ */
+export class Demo {
+  child?: ChildProcess;
+  url = '';
+  token = '';
+  logs: string[] = [];
+
+  async start(timeScale: number): Promise<this> {
+    const bin = tandemBinary();
+    const dist = join(uiDir, 'dist');
+    if (!existsSync(join(dist, 'index.html'))) throw new Error('no ui/dist: run `npm run build` first');
+    const plugins = join(dirname(dirname(bin)), 'plugins');
+    const args = [...(existsSync(plugins) ? ['--plugin-path', plugins] : []), 'demo', '--ui', dist, '--port', '0', '--time-scale', String(timeScale)];
+    this.child = spawn(bin, args, { cwd: repoDir, stdio: ['ignore', 'pipe', 'pipe'] });
+    let out = '';
+    const keep = (b: Buffer) => {
+      out += b.toString();
+      for (const line of b.toString().split('\n')) if (line) this.logs.push(`[demo] ${line}`);
+    };
+    this.child.stdout!.on('data', keep);
+    this.child.stderr!.on('data', keep);
+    await waitFor('the demo to print its address', () => {
+      if (this.child!.exitCode !== null) throw new Error(`tandem demo exited (${this.child!.exitCode}):\n${out}`);
+      const url = /open\s+(http:\/\/\S+)/.exec(out)?.[1];
+      const token = /token\s+(\S+)/.exec(out)?.[1];
+      if (url && token) {
+        this.url = url;
+        this.token = token;
+        return true;
+      }
+      return undefined;
+    }, 30_000);
+    return this;
+  }
+
+  async stop() {
+    const child = this.child;
+    if (!child || child.exitCode !== null) return;
+    child.kill('SIGTERM');
+    await Promise.race([new Promise((r) => child.once('exit', r)), new Promise((r) => setTimeout(r, 8000))]);
+    if (child.exitCode === null) child.kill('SIGKILL');
+  }
+}
+
 /** Debian's Chromium, headless, with the flags this machine needs (no background networking). */
 export async function launchBrowser(): Promise<Browser> {
   return chromium.launch({
@@ -149,8 +197,8 @@ export interface Client {
   errors: string[];
 }
 
-/** A fresh browser profile logged in with a role's token. */
-export async function client(browser: Browser, stack: Stack, role: RoleName): Promise<Client> {
+/** A fresh browser profile logged in with a role's token (or a station's address and a token of its own). */
+export async function client(browser: Browser, stack: Stack | { url: string; token: string }, role: RoleName = 'supervisor'): Promise<Client> {
   const context = await browser.newContext({ viewport: { width: 1600, height: 950 } });
   const page = await context.newPage();
   // Every message the station sends this page, as it arrives (to count events the screen does not
@@ -174,9 +222,9 @@ export async function client(browser: Browser, stack: Stack, role: RoleName): Pr
     if (m.type() === 'error' && !m.text().includes('Failed to load resource')) errors.push(m.text());
   });
   await page.goto(stack.url);
-  await page.getByTestId('login-token').fill(TOKENS[role]);
+  await page.getByTestId('login-token').fill('token' in stack ? stack.token : TOKENS[role]);
   await page.getByTestId('login-button').click();
-  await page.getByTestId('role').filter({ hasText: role }).waitFor();
+  await page.getByTestId('role').filter({ hasText: 'token' in stack ? /./ : role }).waitFor();
   return { context, page, errors };
 }
 
