@@ -489,9 +489,15 @@ void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
     return respond(HttpResponse::error(409, "the station does not know the running version's document yet: try again"));
   }
   const auto& running = mirror_.structure();
-  const Value patch = Value::diff(model::to_json(*running->document()), model::to_json(s.parsed.document));
+  const Value base_json = model::to_json(*running->document());
+  const Value patch = Value::diff(base_json, model::to_json(s.parsed.document));
   if (patch.empty()) return respond(HttpResponse::error(422, "the new version is the running one: nothing to switch"));
-  const std::string hash = model::document_hash(s.parsed.document);
+  // B' is what the robot builds: the running version with the patch. JSON compares 1 and 1.0
+  // equal, so the patch does not carry such a difference (a browser cannot even write 1.0): the
+  // hash is of the patched version, never of the sender's document.
+  model::ParseResult next = model::document_from_json(base_json.patch(patch), "switch");
+  if (!next.ok()) return respond(invalid("the patched running version does not read", next.diagnostics));
+  const std::string hash = model::document_hash(next.document);
   link::Switch request_switch;
   request_switch.base = mirror_.behavior();
   request_switch.revision = link::Patch{patch};
@@ -508,7 +514,7 @@ void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
         j["patch"] = patch;
         r(HttpResponse::json(f.accepted ? 200 : 409, j));
       });
-  sent_[sid] = {std::make_shared<const model::Document>(s.parsed.document), {}, std::nullopt};
+  sent_[sid] = {std::make_shared<const model::Document>(std::move(next.document)), {}, std::nullopt};
 }
 
 void Station::Impl::command_route(const HttpRequest& request, link::Role role, Respond respond) {
