@@ -36,5 +36,6 @@ void add_onboard(CLI::App& app, Shared& shared);
 void add_op(CLI::App& app, Shared& shared);
 void add_ocs(CLI::App& app, Shared& shared);
 void add_codegen(CLI::App& app, Shared& shared);
+void add_test_command(CLI::App& app, Shared& shared);
 
 }  // namespace tandem::app

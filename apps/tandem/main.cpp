@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   tandem::app::add_op(app, shared);
   tandem::app::add_ocs(app, shared);
   tandem::app::add_codegen(app, shared);
+  tandem::app::add_test_command(app, shared);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
