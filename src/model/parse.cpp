@@ -19,46 +19,18 @@
 
 #include "scalar.hpp"
 #include "tandem/model/yaml.hpp"
+#include "text.hpp"
+#include "yaml_events.hpp"
 
 namespace tandem::model {
 
 namespace {
 
+using detail::clip;
 using detail::resolve_plain;
+using detail::YamlEvents;
 
 constexpr int max_depth = 64;
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-/// At most `n` bytes of `text`, not cutting a UTF-8 character in two.
-std::string clip(std::string_view text, std::size_t n) {
-  if (text.size() <= n) return std::string(text);
-  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
-  return std::string(text.substr(0, n)) + "...";
-}
-
-template <typename Range>
-std::string join(const Range& names) {
-  std::string out;
-  for (const auto& n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
-}
 
 /// What a value is, for messages: up to four pieces joined only when a message needs them, so that
 /// reading a correct document builds no message text at all.
@@ -74,13 +46,6 @@ struct What {
     return out;
   }
   std::array<std::string_view, 4> parts;
-};
-
-struct ParserDeleter {
-  void operator()(fy_parser* p) const noexcept { fy_parser_destroy(p); }
-};
-struct DiagDeleter {
-  void operator()(fy_diag* d) const noexcept { fy_diag_destroy(d); }
 };
 
 /// The keys a state may have, and which kinds of state each applies to.
@@ -121,19 +86,13 @@ constexpr std::array state_keys{
 };
 
 class Reader {
- public:
+public:
   Reader(std::string_view text, std::string file, std::vector<Diagnostic>& out)
-      : text_(text), file_(std::move(file)), out_(out) {}
+      : file_(std::move(file)), out_(out), events_(text, file_, "behavior documents", out) {}
 
   void read(Document& doc) {
     doc.file = file_;
-    if (const std::size_t bad = detail::invalid_utf8(text_); bad != std::string_view::npos) {
-      error("encoding-invalid",
-            "the text is not valid UTF-8 (byte " + std::to_string(bad) + "): save the file as UTF-8",
-            location_of_offset(bad));
-      return;
-    }
-    if (!open()) return;
+    if (!events_.open()) return;
     // STREAM_START, then a document, or STREAM_END for empty text.
     if (!next()) return;
     if (!next()) return;
@@ -145,7 +104,7 @@ class Reader {
     if (!next()) return;
     doc.where = here();
     document(doc);
-    if (fatal_) return finish();
+    if (events_.fatal()) return finish();
     if (!next()) return finish();  // DOCUMENT_END
     if (!next()) return finish();
     if (type() == FYET_DOCUMENT_START) {
@@ -155,145 +114,35 @@ class Reader {
     finish();
   }
 
- private:
+private:
   // ---- events ----
 
-  bool open() {
-    fy_diag_cfg dcfg;
-    fy_diag_cfg_default(&dcfg);
-    dcfg.fp = nullptr;
-    dcfg.output_fn = [](fy_diag*, void*, const char*, size_t) {};
-    diag_.reset(fy_diag_create(&dcfg));
-    if (!diag_) return internal("cannot create the YAML diagnostics");
-    fy_diag_set_collect_errors(diag_.get(), true);
-    fy_parse_cfg cfg{};
-    cfg.flags = static_cast<fy_parse_cfg_flags>(FYPCF_QUIET | FYPCF_COLLECT_DIAG | FYPCF_DEFAULT_VERSION_1_2);
-    cfg.diag = diag_.get();
-    parser_.reset(fy_parser_create(&cfg));
-    if (!parser_) return internal("cannot create the YAML parser");
-    if (fy_parser_set_string(parser_.get(), text_.data(), text_.size()) != 0) {
-      return internal("cannot hand the text to the YAML parser");
-    }
-    return true;
-  }
-
-  bool internal(const std::string& what) {
-    error("yaml-syntax", what, {});
-    fatal_ = true;
-    return false;
-  }
-
-  /// Moves to the next event. False (and fatal_) on a syntax error or the end of the stream.
+  /// Moves to the next event. False on broken YAML or past the end of the stream.
   bool next() {
-    if (fatal_) return false;
-    event_.reset();
-    fy_event* e = fy_parser_parse(parser_.get());
-    if (!e) {
-      fatal_ = true;
-      syntax_error();
-      return false;
-    }
-    event_ = EventPtr(e, EventDeleter{parser_.get()});
-    // Events without a place of their own (an empty value) take the place of the one before.
-    if (const fy_mark* m = fy_event_start_mark(e)) {
-      here_ = {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
-    }
-    check_properties();
+    if (!events_.next()) return false;
+    check_tag();
     return true;
   }
 
-  void syntax_error() {
-    // What was said before the YAML broke may follow from the break: the break alone is reported.
-    out_.clear();
-    void* it = nullptr;
-    bool any = false;
-    while (const fy_diag_error* de = fy_diag_errors_iterate(diag_.get(), &it)) {
-      if (any) break;  // the first error is the cause; the rest follow from it
-      any = true;
-      std::string msg = de->msg ? de->msg : "malformed YAML";
-      error("yaml-syntax", "the YAML is malformed: " + msg,
-            {static_cast<std::uint32_t>(std::max(de->line, 1)), static_cast<std::uint32_t>(std::max(de->column, 1))});
-    }
-    if (!any && fy_parser_get_stream_error(parser_.get())) {
-      error("yaml-syntax", "the YAML is malformed", location_of_offset(text_.size()));
-    }
-  }
-
-  /// Anchors, aliases and tags: the format uses none but `!param` on parameter values.
-  void check_properties() {
-    fy_token* anchor = nullptr;
-    fy_token* tag = nullptr;
+  /// The only tag of the format is `!param`, on parameter values (anchors and aliases: YamlEvents).
+  void check_tag() {
     param_tag_ = false;
-    switch (type()) {
-      case FYET_SCALAR:
-        anchor = event_->scalar.anchor;
-        tag = event_->scalar.tag;
-        break;
-      case FYET_MAPPING_START:
-        anchor = event_->mapping_start.anchor;
-        tag = event_->mapping_start.tag;
-        break;
-      case FYET_SEQUENCE_START:
-        anchor = event_->sequence_start.anchor;
-        tag = event_->sequence_start.tag;
-        break;
-      case FYET_ALIAS:
-        error("yaml-unsupported", "aliases (*name) are not supported in behavior documents: write the value out",
-              here());
-        return;
-      default: return;
-    }
-    if (anchor) {
-      error("yaml-unsupported", "anchors (&name) are not supported in behavior documents: write the value out",
-            token_location(anchor));
-    }
-    if (tag) {
-      std::size_t hl = 0, sl = 0;
-      const char* h = fy_tag_token_handle(tag, &hl);
-      const char* s = fy_tag_token_suffix(tag, &sl);
-      const std::string_view handle(h ? h : "", h ? hl : 0), suffix(s ? s : "", s ? sl : 0);
-      if (type() == FYET_SCALAR && handle == "!" && suffix == "param") {
-        param_tag_ = true;
-      } else {
-        error("yaml-unsupported",
-              "the tag '" + std::string(handle) + std::string(suffix) +
-                  "' is not supported: the only tag of the format is !param, on parameter values",
-              token_location(tag));
-      }
+    fy_token* tag = events_.tag();
+    if (!tag) return;
+    const std::string written = YamlEvents::tag_text(tag);
+    if (type() == FYET_SCALAR && written == "!param") {
+      param_tag_ = true;
+    } else {
+      error("yaml-unsupported",
+            "the tag '" + written + "' is not supported: the only tag of the format is !param, on parameter values",
+            events_.token_location(tag));
     }
   }
 
-  [[nodiscard]] fy_event_type type() const noexcept { return event_ ? event_->type : FYET_NONE; }
-
-  [[nodiscard]] Location here() const noexcept { return here_; }
-
-  [[nodiscard]] Location token_location(fy_token* token) const noexcept {
-    const fy_mark* m = fy_token_start_mark(token);
-    if (!m) return here();
-    return {static_cast<std::uint32_t>(m->line + 1), static_cast<std::uint32_t>(m->column + 1)};
-  }
-
-  [[nodiscard]] Location location_of_offset(std::size_t offset) const noexcept {
-    Location l{1, 1};
-    for (std::size_t i = 0; i < offset && i < text_.size(); ++i) {
-      if (text_[i] == '\n') {
-        ++l.line;
-        l.column = 1;
-      } else {
-        ++l.column;
-      }
-    }
-    return l;
-  }
-
-  /// The current scalar's text (valid until the next event).
-  [[nodiscard]] std::string_view text() const noexcept {
-    std::size_t len = 0;
-    const char* t = fy_token_get_text(event_->scalar.value, &len);
-    return t ? std::string_view(t, len) : std::string_view{};
-  }
-
-  [[nodiscard]] bool plain() const noexcept { return fy_token_scalar_style(event_->scalar.value) == FYSS_PLAIN; }
+  [[nodiscard]] fy_event_type type() const noexcept { return events_.type(); }
+  [[nodiscard]] Location here() const noexcept { return events_.here(); }
+  [[nodiscard]] std::string_view text() const noexcept { return events_.text(); }
+  [[nodiscard]] bool plain() const noexcept { return events_.plain(); }
 
   /// Skips the node the current event starts; leaves the current event at its last event.
   void skip() {
@@ -306,7 +155,7 @@ class Reader {
   }
 
   void error(std::string code, std::string message, Location where) {
-    out_.push_back({Severity::error, std::move(code), std::move(message), {}, file_, where});
+    events_.error(std::move(code), std::move(message), where);
   }
 
   void finish() {
@@ -392,16 +241,7 @@ class Reader {
 
   void unknown_key(const std::string& key, Location where, std::string_view in,
                    std::initializer_list<std::string_view> known) {
-    std::string best;
-    std::size_t best_distance = 3;
-    for (auto k : known) {
-      const std::size_t d = edit_distance(key, k);
-      if (d < best_distance) best_distance = d, best = k;
-    }
-    error("unknown-key",
-          "'" + key + "' is not a key of " + std::string(in) +
-              (best.empty() ? " (known: " + join(known) + ")" : ": did you mean '" + best + "'?"),
-          where);
+    error("unknown-key", detail::unknown_key_message(key, in, known), where);
     skip();
   }
 
@@ -537,7 +377,7 @@ class Reader {
             {"format", "name", "description", "author", "date", "tags", "parameters", "interface", "userdata", "root"});
       }
     });
-    if (fatal_) return;
+    if (events_.fatal()) return;
     if (!has_format) {
       error("format-missing",
             "the document does not say its format version: add 'format: " + std::to_string(current_format) +
@@ -610,7 +450,7 @@ class Reader {
                     {"name", "type", "label", "hint", "default", "min", "max", "options"});
       }
     });
-    if (!has_type && !fatal_) {
+    if (!has_type && !events_.fatal()) {
       error("missing-field",
             "the behavior parameter '" + p.name +
                 "' has no type: add 'type:' (enum, number, integer, bool, text or yaml)",
@@ -704,7 +544,7 @@ class Reader {
           unknown_key(key, where, "a concurrency condition", {"outcome", "when"});
         }
       });
-      if (!fatal_ && (!has_outcome || !has_when)) {
+      if (!events_.fatal() && (!has_outcome || !has_when)) {
         error("missing-field",
               std::string("a concurrency condition needs 'outcome:' (the container's outcome) and 'when:' (child: "
                           "outcome, ...); this one has no ") +
@@ -833,7 +673,7 @@ class Reader {
         s.position = position("position");
       }
     });
-    if (fatal_) return;
+    if (events_.fatal()) return;
     if (root) {
       s.kind = StateKind::container;
       if (!has_container) {
@@ -886,20 +726,9 @@ class Reader {
     return "a state";
   }
 
-  struct EventDeleter {
-    fy_parser* parser;
-    void operator()(fy_event* e) const noexcept { fy_parser_event_free(parser, e); }
-  };
-  using EventPtr = std::unique_ptr<fy_event, EventDeleter>;
-
-  std::string_view text_;
   std::string file_;
   std::vector<Diagnostic>& out_;
-  std::unique_ptr<fy_diag, DiagDeleter> diag_;
-  std::unique_ptr<fy_parser, ParserDeleter> parser_;
-  EventPtr event_{nullptr, EventDeleter{nullptr}};
-  Location here_{1, 1};
-  bool fatal_ = false;
+  YamlEvents events_;
   bool param_tag_ = false;
   std::deque<std::vector<std::string>> seen_;  // a deque: growing it keeps the outer lists in place
   std::size_t depth_ = 0;

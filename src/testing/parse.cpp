@@ -13,22 +13,16 @@
 
 #include "tandem/core/spec.hpp"
 #include "tandem/testing/test_file.hpp"
+#include "text.hpp"  // src/model: clip, closest
 #include "yaml_tree.hpp"
 
 namespace tandem::testing {
 
 namespace {
 
-using detail::clip;
-using detail::edit_distance;
 using detail::YamlEntry;
 using detail::YamlNode;
-
-std::string join(std::initializer_list<std::string_view> names) {
-  std::string out;
-  for (auto n : names) out += (out.empty() ? "" : ", ") + std::string(n);
-  return out;
-}
+using model::detail::clip;
 
 struct KindName {
   std::string_view name;
@@ -234,16 +228,7 @@ private:
   }
 
   void unknown_key(const YamlEntry& e, std::string_view in, std::initializer_list<std::string_view> known) {
-    std::string best;
-    std::size_t best_distance = 3;
-    for (auto k : known) {
-      const std::size_t d = edit_distance(e.key, k);
-      if (d < best_distance) best_distance = d, best = k;
-    }
-    error("unknown-key",
-          "'" + e.key + "' is not a key of " + std::string(in) +
-              (best.empty() ? " (known: " + join(known) + ")" : ": did you mean '" + best + "'?"),
-          e.where);
+    error("unknown-key", model::detail::unknown_key_message(e.key, in, known), e.where);
   }
 
   bool expect_mapping(const YamlNode& v, std::string_view what) {

@@ -16,13 +16,14 @@
 #include "tandem/model/check.hpp"
 #include "tandem/model/resolver.hpp"
 #include "tandem/model/yaml.hpp"
-#include "yaml_tree.hpp"
+#include "text.hpp"  // src/model: clip, closest
 
 namespace tandem::testing {
 
 namespace {
 
-using detail::clip;
+using model::detail::clip;
+using model::detail::closest;
 
 std::string seconds(Time t) {
   char buffer[32];
@@ -215,16 +216,55 @@ private:
     return values.empty() ? otherwise : values.front().where;
   }
 
+  /// The parameter values the test gives `who`, against what it declares: each mistake where it is
+  /// written, with the checker's codes. Returns false when there is one.
+  bool check_parameters(const std::vector<ParameterSpec>& declared, const std::string& who,
+                        const std::vector<Assignment>& given, Location where) {
+    bool ok = true;
+    std::vector<std::string> names;
+    for (const auto& p : declared) names.push_back(p.name);
+    for (const auto& g : given) {
+      const auto it =
+          std::find_if(declared.begin(), declared.end(), [&](const ParameterSpec& p) { return p.name == g.name; });
+      if (it == declared.end()) {
+        const std::string best = closest(g.name, names);
+        error("parameter-unknown",
+              who + " has no parameter '" + g.name + "'" +
+                  (!best.empty()   ? ": did you mean '" + best + "'?"
+                   : names.empty() ? ": it takes no parameters"
+                                   : " (its parameters: " + list(names) + ")"),
+              g.where);
+        ok = false;
+      } else if (auto why = parameter_mismatch(*it, g.value)) {
+        error("parameter-mismatch", who + ": parameter '" + g.name + "' " + *why, g.where);
+        ok = false;
+      }
+    }
+    for (const auto& p : declared) {
+      const bool given_here =
+          std::any_of(given.begin(), given.end(), [&](const Assignment& g) { return g.name == p.name; });
+      if (!given_here && !p.default_value) {
+        error("parameter-missing",
+              who + ": parameter '" + p.name + "' has no value and no default: give it one under 'parameters:'", where);
+        ok = false;
+      }
+    }
+    return ok;
+  }
+
   std::unique_ptr<Behavior> build_state() {
     const Target& t = test_.target;
     const auto implementation = registry_.find(t.name);
     if (!implementation) {
       const auto names = registry_.names();
-      const std::string best = detail::closest(t.name, names);
+      const std::string best = closest(t.name, names);
       error("implementation-unknown",
             "the state library has no implementation '" + t.name + "'" +
                 (best.empty() ? " (see 'tandem states')" : ": did you mean '" + best + "'?"),
             t.where);
+      return nullptr;
+    }
+    if (!check_parameters(implementation->spec.parameters, "state '" + t.name + "'", test_.parameters, t.where)) {
       return nullptr;
     }
     Parameters given;
@@ -235,7 +275,8 @@ private:
       resolved = Parameters::resolve("state '" + t.name + "'", implementation->spec, given);
       spec = implementation->instance_spec(resolved);
     } catch (const std::exception& e) {
-      error("parameter-invalid", e.what(), where_of(test_.parameters, t.where));
+      // The values fit their declarations, but the state does not take them together.
+      error("instance-rejected", e.what(), where_of(test_.parameters, t.where));
       return nullptr;
     }
     std::vector<std::string> outcomes = spec.outcomes, inputs, outputs;
@@ -285,11 +326,16 @@ private:
     const Location where = first ? test_.target.where : Location{};
     std::vector<std::pair<std::string, Value>> values;
     for (const auto& p : parameters) values.emplace_back(p.name, p.value);
+    if (first) {
+      std::vector<ParameterSpec> declared;
+      for (const auto& p : document.parameters) declared.push_back(p.spec());
+      if (!check_parameters(declared, "behavior '" + document.name + "'", parameters, where)) return nullptr;
+    }
     try {
       (void)model::resolve_behavior_parameters(document, values);
     } catch (const std::exception& e) {
       if (why) *why = e.what();
-      if (first) error("parameter-invalid", e.what(), where_of(parameters, where));
+      if (first) error("parameter-mismatch", e.what(), where_of(parameters, where));
       return nullptr;
     }
     std::vector<std::pair<std::string, Value>> inputs;
@@ -341,7 +387,7 @@ private:
       if (used[i]) continue;
       const Substitute& s = test_.substitutes[i];
       if (!s.path.empty()) {
-        const std::string best = detail::closest(s.path, paths);
+        const std::string best = closest(s.path, paths);
         error("substitute-unused",
               "there is no state at " + s.path + " to substitute" +
                   (best.empty() ? " (the states: " + clip(list(paths), 300) + ")" : ": did you mean " + best + "?"),
@@ -396,7 +442,7 @@ private:
       if (next_step_ < test_.script.size()) {
         if (const auto due = step_due()) wake = std::min(wake, std::max(*due, now));
       }
-      if (wake == Time::max()) {
+      if (wake == Time::max() || waits_for_operator()) {
         stop_ = Stop::rest;
         break;
       }
@@ -416,6 +462,17 @@ private:
     result_.status = behavior_->status();
     result_.outcome = behavior_->outcome();
     result_.ended = clock_.now();
+  }
+
+  /// Whether only an operator who will not come could move the behavior on: no step is left that
+  /// could run (the next one waits for an event that no tick will bring), and every active state
+  /// waits for an answer. Such a state still ticks at its rate, so the schedule alone does not say.
+  [[nodiscard]] bool waits_for_operator() {
+    if (next_step_ < test_.script.size() && step_due()) return false;
+    const auto active = behavior_->active_states();
+    return !active.empty() && std::all_of(active.begin(), active.end(), [](const Node* n) {
+      return !n->is_container() && static_cast<const Leaf*>(n)->input_request().has_value();
+    });
   }
 
   /// When the next step runs, or nullopt while its event has not happened.
@@ -550,7 +607,8 @@ private:
         return "still running at the time limit of " + seconds(test_.time_limit) + " (active: " + state + ")";
       case Stop::spin:
         return "ticked more than " + std::to_string(options_.max_ticks_per_instant) + " times at " +
-               seconds(result_.ended) + " without letting time pass (a state with rate 0?); active: " + state;
+               seconds(result_.ended) +
+               " without letting time pass (a tick rate above 1e9 per second?); active: " + state;
       case Stop::rest:
       case Stop::none: break;
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "tandem/core/state.hpp"
 #include "tandem/model/document.hpp"
@@ -11,10 +12,11 @@ namespace tandem::testing::detail {
 
 namespace {
 
+/// "10 s", "0.5 s".
 std::string seconds_text(Duration d) {
-  const double s = std::chrono::duration<double>(d).count();
-  std::string t = Value(s).dump();
-  return t + " s";
+  std::ostringstream out;
+  out << std::chrono::duration<double>(d).count() << " s";
+  return out.str();
 }
 
 std::string ordinal(std::size_t n) {

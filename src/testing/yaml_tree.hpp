@@ -1,8 +1,10 @@
 #pragma once
-// Test files are small, so they are read in two steps: libfyaml's event stream becomes a tree of
-// YAML nodes that remember their line and column, and the test reader walks that tree. Broken YAML,
-// anchors, aliases, tags and duplicate keys are diagnostics here, with the codes behavior documents
-// use (docs/checks.md, section "Reading").
+// Test files are small, so they are read in two steps: libfyaml's event stream, as behavior
+// documents read it (src/model/yaml_events.hpp), becomes a tree of YAML nodes that remember their
+// line and column, and the test reader walks that tree, in which the keys of a mapping can be looked
+// at in any order. (libfyaml's own document tree gives no line and column for mappings and lists.)
+// Broken YAML, anchors, aliases, tags and duplicate keys are diagnostics here, with the codes
+// behavior documents use (docs/checks.md, section "Reading").
 
 #include <optional>
 #include <string>
@@ -51,13 +53,5 @@ struct YamlTree {
 
 /// Reads one YAML document. `file` names the source in diagnostics.
 [[nodiscard]] YamlTree read_yaml(std::string_view text, const std::string& file);
-
-/// The Levenshtein distance of two texts, for "did you mean" suggestions.
-[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
-/// The entry of `known` closest to `word` within 2 edits, or "".
-[[nodiscard]] std::string closest(std::string_view word, const std::vector<std::string>& known);
-
-/// At most `n` bytes of `text`, not cutting a UTF-8 character in two ("..." when clipped).
-[[nodiscard]] std::string clip(std::string_view text, std::size_t n);
 
 }  // namespace tandem::testing::detail

@@ -330,8 +330,11 @@ TEST(Reading, MissingFields) {
 }
 
 TEST(Reading, YamlFeaturesTheFormatDoesNotUse) {
-  expect_error("format: 1\nname: &n x\nroot:\n  container: state_machine\n  states: []\n", "yaml-unsupported", 2, 8,
+  // At the '&' and the '*', where the anchor and the alias are written.
+  expect_error("format: 1\nname: &n x\nroot:\n  container: state_machine\n  states: []\n", "yaml-unsupported", 2, 7,
                "anchors");
+  expect_error("format: 1\nuserdata: {b: *x}\nroot:\n  container: state_machine\n  states: []\n", "yaml-unsupported", 2,
+               15, "aliases");
   expect_error(minimal + "    - name: a\n      implementation: !!str X\n", "yaml-unsupported", 8, 23, "tag");
   expect_error(minimal + "    - name: !param a\n      implementation: X\n", "yaml-unsupported", 7, 20, "!param");
   expect_error("format: 1\nroot:\n  container: state_machine\n  states: []\n---\nformat: 1\n", "yaml-unsupported", 5, 1,

@@ -61,7 +61,7 @@ line "the closing line" "2 passed, 0 failed"
 # --- failing ---------------------------------------------------------------------------------------
 expect "a failing test exits 1" 1 "$tandem" test "$work/suite" "$work/fail.test.yaml"
 line "the failing test's line" "FAIL  fails  ($work/fail.test.yaml, 0.500 s simulated)"
-contains "what differed, where" "$work/fail.test.yaml:4:41: event 1 of 1: expected 'log /goodbye See you', got no such event"
+contains "what differed, where" "$work/fail.test.yaml:4:38: event 1 of 1: expected 'log /goodbye See you', got no such event"
 contains "the events around it" "0.500 s  log info /goodbye: Goodbye."
 line "the closing line counts the failure" "2 passed, 1 failed"
 

@@ -63,7 +63,7 @@ expect:
   EXPECT_EQ(t.parameters[0].name, "speed");
   EXPECT_EQ(t.parameters[0].value, Value(2.5));
   EXPECT_EQ(t.parameters[1].value, Value("fast"));
-  EXPECT_EQ(t.parameters[1].where.line, 5u);
+  EXPECT_EQ(t.parameters[1].where.line, 6u);
   ASSERT_EQ(t.inputs.size(), 1u);
   EXPECT_EQ(t.inputs[0].value, Value(40));
   EXPECT_EQ(t.autonomy, Autonomy::low);
@@ -114,7 +114,7 @@ expect:
   EXPECT_EQ(s[9].action, ActionKind::preempt);
   EXPECT_EQ(s[10].action, ActionKind::repeat);
   EXPECT_EQ(s[11].action, ActionKind::unlock);
-  EXPECT_EQ(s[11].where.line, 31u);
+  EXPECT_EQ(s[11].where.line, 32u);
 
   EXPECT_EQ(t.expect.status, ExpectedStatus::finished);
   EXPECT_EQ(t.expect.outcome, "done");
@@ -126,7 +126,7 @@ expect:
   EXPECT_EQ(t.expect.events[0].kind, EventKind::entered);
   EXPECT_EQ(t.expect.events[1].severity, Severity::warning);
   EXPECT_EQ(t.expect.events[1].message, "low battery");
-  EXPECT_EQ(t.expect.events[1].where.line, 40u);
+  EXPECT_EQ(t.expect.events[1].where.line, 39u);
 }
 
 TEST(TestFileFormat, ReadsAStateTestWithItsGuardsAndRate) {
@@ -146,7 +146,7 @@ expect: {outcome: far}
   EXPECT_EQ(t.target.guards[0].outcome, "far");
   EXPECT_EQ(t.target.guards[0].level, Autonomy::high);
   EXPECT_EQ(t.target.rate_hz, 50.0);
-  EXPECT_EQ(t.autonomy, Autonomy::high);             // the default level
+  EXPECT_EQ(t.autonomy, Autonomy::high);              // the default level
   EXPECT_EQ(t.time_limit, std::chrono::minutes(10));  // the default limit
 }
 
@@ -255,8 +255,8 @@ std::vector<std::string> problems(const std::string& text) {
 TEST(BadTestFiles, BrokenYamlIsOneSyntaxErrorWhereTheParserGaveUp) {
   const auto p = problems("format: 1\nrun:\n  behavior: [a.yaml\nexpect: {outcome: done}\n");
   ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0].rfind("4:", 0), 0u) << p[0];
-  EXPECT_NE(p[0].find("yaml-syntax: the YAML is malformed"), std::string::npos) << p[0];
+  // The parser gives up at the end of the text (line 5, after the last newline), still looking for the ']'.
+  EXPECT_EQ(p[0], "5:1: yaml-syntax: the YAML is malformed: flow sequence without a closing bracket");
 }
 
 TEST(BadTestFiles, EachMistakeIsReportedWhereItIsWritten) {
@@ -280,12 +280,12 @@ expect:
       "'compiled:' (a generated behavior): give it exactly one",
       "4:11: bad-value: the autonomy level 'medium' does not exist: use off, low, high or full",
       "5:13: bad-value: time_limit must be a number of seconds from 0 to 1e9, not '-3'",
-      "7:22: bad-value: the operator action 'jump' does not exist: use confirm, force, autonomy, lock, unlock, pause, "
+      "7:17: bad-value: the operator action 'jump' does not exist: use confirm, force, autonomy, lock, unlock, pause, "
       "resume, preempt, repeat, answer, switch, breakpoint",
       "8:5: missing-field: 'force' needs 'outcome:' (the outcome to force)",
-      "9:15: key-not-allowed: 'level' does not apply to 'lock'",
+      "9:16: key-not-allowed: 'level' does not apply to 'lock'",
       "10:5: bad-value: an operator step has both 'at:' and 'after:': keep one",
-      "11:21: bad-value: the path 'drive' is not a state path: paths start at the root, as in '/drive'",
+      "11:22: bad-value: the path 'drive' is not a state path: paths start at the root, as in '/drive'",
       "13:3: unknown-key: 'outcom' is not a key of expect: did you mean 'outcome'?",
       "13:3: missing-field: expect: says neither 'outcome:' nor 'status:' (finished, failed, preempted or running): "
       "say how the run ends",
@@ -301,8 +301,8 @@ TEST(BadTestFiles, FormatRunAndExpectAreRequired) {
                 "1:1: missing-field: the test does not say what it runs: add 'run:' with 'behavior: FILE' or 'state: "
                 "IMPLEMENTATION'",
                 "1:1: missing-field: the test expects nothing: add 'expect:' with at least 'outcome:' or 'status:'"}));
-  EXPECT_EQ(problems(""), (std::vector<std::string>{
-                              "1:1: missing-field: the file is empty: a test file starts with 'format: 1'"}));
+  EXPECT_EQ(problems(""),
+            (std::vector<std::string>{"1:1: missing-field: the file is empty: a test file starts with 'format: 1'"}));
   EXPECT_EQ(problems("- a list\n"),
             (std::vector<std::string>{"1:1: wrong-type: a test file must be a mapping starting with 'format: 1', not "
                                       "a list"}));
@@ -316,7 +316,7 @@ TEST(BadTestFiles, TargetsMustBeOneAndFitTheirKind) {
             (std::vector<std::string>{"2:6: state-kind: run: has more than one of 'state:', 'behavior:' and "
                                       "'compiled:': keep one"}));
   EXPECT_EQ(problems("format: 1\nrun: {behavior: b.yaml, rate: 5}\nexpect: {outcome: ok}\n"),
-            (std::vector<std::string>{"2:24: key-not-allowed: 'rate' applies to a state test only: a behavior's "
+            (std::vector<std::string>{"2:25: key-not-allowed: 'rate' applies to a state test only: a behavior's "
                                       "states say their own in its document"}));
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait, rate: 0}\nexpect: {outcome: ok}\n"),
             (std::vector<std::string>{"2:26: bad-value: run: rate must be a number of ticks per second above 0"}));
@@ -329,8 +329,7 @@ TEST(BadTestFiles, ExpectationsThatContradictThemselves) {
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nexpect: {status: finished, failure: boom}\n"),
             (std::vector<std::string>{"3:28: bad-value: 'failure:' goes with 'status: failed' only"}));
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nexpect: {outcome: done, outputs: {a: 1}, tolerance: {b: 1}}\n"),
-            (std::vector<std::string>{
-                "3:55: bad-value: tolerance for 'b', which expect: outputs: does not list"}));
+            (std::vector<std::string>{"3:54: bad-value: tolerance for 'b', which expect: outputs: does not list"}));
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nexpect: {status: done}\n"),
             (std::vector<std::string>{
                 "3:18: bad-value: the status 'done' does not exist: use finished, failed, preempted or running"}));
@@ -353,9 +352,9 @@ expect: {outcome: ok}
                 "5:5: bad-value: a substitute has both 'path:' and 'implementation:': keep one",
                 "6:16: key-not-allowed: 'outcome' and 'returns:' do not go together: put it in an entry of "
                 "'returns:'",
-                "7:11: bad-value: the root cannot be substituted: substitute its states",
-                "8:50: wrong-type: outputs must be a mapping, not a list",
-                "8:57: unknown-key: 'result' is not a key of an entry of returns (known: outcome, after, outputs)",
+                "7:12: bad-value: the root cannot be substituted: substitute its states",
+                "8:51: wrong-type: outputs must be a mapping, not a list",
+                "8:58: unknown-key: 'result' is not a key of an entry of returns (known: outcome, after, outputs)",
             }));
 }
 
@@ -368,7 +367,7 @@ expect: {outcome: ok, outcome: again}
             (std::vector<std::string>{
                 "3:13: yaml-unsupported: anchors (&name) are not supported in test files: write the value out",
                 "3:22: yaml-unsupported: aliases (*name) are not supported in test files: write the value out",
-                "3:28: yaml-unsupported: the tag '!!str' is not supported: test files use no tags",
+                "3:29: yaml-unsupported: the tag '!!str' is not supported: test files use no tags",
                 "4:23: duplicate-key: 'outcome' appears twice in one mapping: keep one",
             }));
   EXPECT_EQ(problems("format: 1\nrun: {behavior: b.yaml}\nexpect: {outcome: ok}\n---\nformat: 1\n"),
@@ -378,13 +377,15 @@ expect: {outcome: ok, outcome: again}
 
 TEST(BadTestFiles, AnEventLineWithAColonIsAMappingToYaml) {
   // `- log /report Payload: 2 kg` reads as {"log /report Payload": "2 kg"}: the message says to quote it.
-  const auto p = problems("format: 1\nrun: {state: Wait}\nexpect:\n  outcome: done\n  events:\n    - log /w Payload: 2\n");
+  const auto p =
+      problems("format: 1\nrun: {state: Wait}\nexpect:\n  outcome: done\n  events:\n    - log /w Payload: 2\n");
   ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0],
-            "6:7: missing-field: an event pattern needs 'event:'; if this is meant as an event line, quote it: the ': ' "
-            "in it makes it a mapping to YAML");
+  EXPECT_EQ(
+      p[0],
+      "6:7: missing-field: an event pattern needs 'event:'; if this is meant as an event line, quote it: the ': ' "
+      "in it makes it a mapping to YAML");
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nexpect:\n  outcome: done\n  events: [{event: jumped}]\n"),
-            (std::vector<std::string>{"5:21: bad-value: the event 'jumped' does not exist: use started, finished, "
+            (std::vector<std::string>{"5:20: bad-value: the event 'jumped' does not exist: use started, finished, "
                                       "failed, preempted, entered, exited, requested, withdrawn, held, paused, "
                                       "resumed, locked, unlocked, autonomy, feedback, log, input"}));
 }
@@ -409,14 +410,13 @@ TEST(Discovery, FindsTestFilesRecursivelyAndSaysWhatIsMissing) {
   const Scratch dir;
   dir.write("a.test.yaml", "");
   dir.write("nested/deeper/b.test.yaml", "");
-  dir.write("nested/c.yaml", "");            // a behavior document, not a test
-  dir.write("nested/d.test.yaml.bak", "");   // not a test either
+  dir.write("nested/c.yaml", "");                            // a behavior document, not a test
+  dir.write("nested/d.test.yaml.bak", "");                   // not a test either
   const auto explicit_file = dir.write("other/e.yaml", "");  // named explicitly: taken whatever its name
-  const Discovery found =
-      find_test_files({dir.path(), dir.path() / "nested", explicit_file, dir.path() / "absent"});
-  EXPECT_EQ(found.files, (std::vector<std::filesystem::path>{dir.path() / "a.test.yaml",
-                                                             dir.path() / "nested/deeper/b.test.yaml",
-                                                             dir.path() / "other/e.yaml"}));
+  const Discovery found = find_test_files({dir.path(), dir.path() / "nested", explicit_file, dir.path() / "absent"});
+  EXPECT_EQ(found.files,
+            (std::vector<std::filesystem::path>{dir.path() / "a.test.yaml", dir.path() / "nested/deeper/b.test.yaml",
+                                                dir.path() / "other/e.yaml"}));
   ASSERT_EQ(found.diagnostics.size(), 1u);
   EXPECT_EQ(found.diagnostics[0].code, "file-unreadable");
   EXPECT_EQ(found.diagnostics[0].file, (dir.path() / "absent").string());

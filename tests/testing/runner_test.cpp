@@ -107,16 +107,17 @@ expect:
 TEST(Runner, AWrongOutputNamesTheKeyAndBothValues) {
   const Greeter dir;
   const std::string script = "operator:\n  - {on: input /ask, do: answer, value: 7.25}\n";
-  const TestResult exact = run_file(dir, "exact.test.yaml", "format: 1\nrun: {behavior: greeter.yaml}\n" + script +
-                                                                "expect: {outcome: done, outputs: {count: 7.2}}\n");
+  const TestResult exact = run_file(
+      dir, "exact.test.yaml",
+      "format: 1\nrun: {behavior: greeter.yaml}\n" + script + "expect: {outcome: done, outputs: {count: 7.2}}\n");
   EXPECT_EQ(differences(exact), (std::vector<std::string>{"output 'count': expected 7.2, got 7.25"}));
-  const TestResult near = run_file(
-      dir, "near.test.yaml",
-      "format: 1\nrun: {behavior: greeter.yaml}\n" + script + "expect: {outcome: done, outputs: {count: 7.2}, tolerance: 0.05}\n");
+  const TestResult near = run_file(dir, "near.test.yaml",
+                                   "format: 1\nrun: {behavior: greeter.yaml}\n" + script +
+                                       "expect: {outcome: done, outputs: {count: 7.2}, tolerance: 0.05}\n");
   EXPECT_TRUE(near.passed()) << format_result(near);
-  const TestResult far = run_file(
-      dir, "far.test.yaml",
-      "format: 1\nrun: {behavior: greeter.yaml}\n" + script + "expect: {outcome: done, outputs: {count: 7.2}, tolerance: 0.01}\n");
+  const TestResult far = run_file(dir, "far.test.yaml",
+                                  "format: 1\nrun: {behavior: greeter.yaml}\n" + script +
+                                      "expect: {outcome: done, outputs: {count: 7.2}, tolerance: 0.01}\n");
   EXPECT_EQ(differences(far), (std::vector<std::string>{"output 'count': expected 7.2 (within 0.01), got 7.25"}));
   const TestResult typed = run_file(
       dir, "typed.test.yaml",
@@ -179,8 +180,9 @@ operator:
 expect: {outcome: done}
 )");
   ASSERT_EQ(r.verdict, Verdict::failed);
-  EXPECT_EQ(differences(r), (std::vector<std::string>{
-                                "operator step 1 (lock /greet): expected accepted, got refused: '/greet' is not active"}));
+  EXPECT_EQ(differences(r),
+            (std::vector<std::string>{
+                "operator step 1 (lock /greet): expected accepted, got refused: '/greet' is not active"}));
   const Difference& d = r.differences.front();
   EXPECT_EQ(d.where.line, 4u);
   // The events around the refusal, the refusal itself marked.
@@ -197,8 +199,9 @@ TEST(Runner, AnExpectedRefusalMustHappenWithItsReason) {
   EXPECT_EQ(differences(run_file(dir, "b.test.yaml", head + "  - {do: unlock, refused: not active}\n" + tail)),
             (std::vector<std::string>{"operator step 1 (unlock): expected refused saying 'not active', got refused "
                                       "saying 'nothing is locked'"}));
-  EXPECT_EQ(differences(run_file(dir, "c.test.yaml", head + "  - {do: lock, refused: true}\n  - {do: unlock}\n" + tail)),
-            (std::vector<std::string>{"operator step 1 (lock): expected refused, got accepted"}));
+  EXPECT_EQ(
+      differences(run_file(dir, "c.test.yaml", head + "  - {do: lock, refused: true}\n  - {do: unlock}\n" + tail)),
+      (std::vector<std::string>{"operator step 1 (lock): expected refused, got accepted"}));
 }
 
 TEST(Runner, AStepWhoseTriggerNeverHappensIsReported) {
@@ -238,10 +241,12 @@ expect:
 
 TEST(Runner, AWaitingBehaviorIsRunningAndSaysWhatItWaitsFor) {
   const Greeter dir;
-  const TestResult waiting = run_file(dir, "w.test.yaml", "format: 1\nrun: {behavior: greeter.yaml}\nexpect: {status: running}\n");
+  const TestResult waiting =
+      run_file(dir, "w.test.yaml", "format: 1\nrun: {behavior: greeter.yaml}\nexpect: {status: running}\n");
   EXPECT_TRUE(waiting.passed()) << format_result(waiting);
   EXPECT_EQ(waiting.ended, std::chrono::seconds(1));  // it stops where nothing more can happen
-  const TestResult r = run_file(dir, "x.test.yaml", "format: 1\nrun: {behavior: greeter.yaml}\nexpect: {outcome: done}\n");
+  const TestResult r =
+      run_file(dir, "x.test.yaml", "format: 1\nrun: {behavior: greeter.yaml}\nexpect: {outcome: done}\n");
   EXPECT_EQ(differences(r), (std::vector<std::string>{
                                 "status: expected finished with 'done', got waiting at 1.000 s with nothing scheduled "
                                 "and no operator step left to move it on (active: /ask waits for input)"}));
@@ -276,31 +281,35 @@ root:
   container: state_machine
   initial: wait
   states:
-    - {name: wait, implementation: Wait, parameters: {seconds: 5}, rate: 0, transitions: {done: done}}
+    - {name: wait, implementation: Wait, parameters: {seconds: 5}, rate: 2e9, transitions: {done: done}}
 )");
-  const TestResult r = run_file(dir, "spin.test.yaml", "format: 1\nrun: {behavior: spin.yaml}\nexpect: {outcome: done}\n",
-                                {.max_ticks_per_instant = 50});
+  const TestResult r =
+      run_file(dir, "spin.test.yaml", "format: 1\nrun: {behavior: spin.yaml}\nexpect: {outcome: done}\n",
+               {.max_ticks_per_instant = 50});
   ASSERT_EQ(r.verdict, Verdict::failed);
   EXPECT_EQ(differences(r), (std::vector<std::string>{"status: expected finished with 'done', got ticked more than 50 "
-                                                      "times at 0.000 s without letting time pass (a state with rate "
-                                                      "0?); active: /wait"}));
+                                                      "times at 0.000 s without letting time pass (a tick rate above "
+                                                      "1e9 per second?); active: /wait"}));
 }
 
 TEST(Runner, ExpectedFailuresAndPreemption) {
   const Scratch dir;
-  const std::string calc = "format: 1\nrun: {state: Calculation}\nparameters: {expression: x * 2}\ninputs: {input_value: two}\n";
+  const std::string calc =
+      "format: 1\nrun: {state: Calculation}\nparameters: {expression: x * 2}\ninputs: {input_value: two}\n";
   EXPECT_TRUE(run_file(dir, "a.test.yaml", calc + "expect: {failure: /Calculation}\n").passed());
   const TestResult other = run_file(dir, "b.test.yaml", calc + "expect: {failure: division by zero}\n");
   ASSERT_EQ(other.differences.size(), 1u);
   EXPECT_EQ(other.differences[0].what, "failure");
   EXPECT_EQ(other.differences[0].expected, "a failure saying 'division by zero'");
   EXPECT_NE(other.differences[0].actual.find("/Calculation"), std::string::npos);
-  const TestResult not_failed = run_file(dir, "c.test.yaml", "format: 1\nrun: {state: Wait}\nexpect: {status: failed}\n");
+  const TestResult not_failed =
+      run_file(dir, "c.test.yaml", "format: 1\nrun: {state: Wait}\nexpect: {status: failed}\n");
   EXPECT_EQ(differences(not_failed),
             (std::vector<std::string>{"status: expected failed, got finished with 'done' at 1.000 s"}));
-  EXPECT_TRUE(run_file(dir, "d.test.yaml",
-                       "format: 1\nrun: {state: Wait}\noperator: [{at: 0.5, do: preempt}]\nexpect: {status: preempted}\n")
-                  .passed());
+  EXPECT_TRUE(
+      run_file(dir, "d.test.yaml",
+               "format: 1\nrun: {state: Wait}\noperator: [{at: 0.5, do: preempt}]\nexpect: {status: preempted}\n")
+          .passed());
 }
 
 TEST(Runner, StateTestsTakeGuardsAndInputsAndCheckThem) {
@@ -340,13 +349,23 @@ TEST(Runner, WhatTheTestNamesMustExist) {
   EXPECT_EQ(located(unknown.diagnostics),
             (std::vector<std::string>{
                 "2:6: implementation-unknown: the state library has no implementation 'Wiat': did you mean 'Wait'?"}));
-  const TestResult parameter =
-      run_file(dir, "b.test.yaml", "format: 1\nrun: {state: Wait}\nparameters: {seconds: -1}\nexpect: {outcome: done}\n");
+  const TestResult parameter = run_file(
+      dir, "b.test.yaml", "format: 1\nrun: {state: Wait}\nparameters: {seconds: -1}\nexpect: {outcome: done}\n");
   ASSERT_EQ(parameter.diagnostics.size(), 1u);
-  EXPECT_EQ(parameter.diagnostics[0].code, "parameter-invalid");
+  EXPECT_EQ(parameter.diagnostics[0].code, "parameter-mismatch");
   EXPECT_EQ(parameter.diagnostics[0].where.line, 3u);
-  const TestResult expectations = run_file(
-      dir, "c.test.yaml", "format: 1\nrun: {state: Wait}\nexpect: {outcome: finished, outputs: {data: 1}}\n");
+  // Each parameter where it is written, with the checker's codes.
+  const TestResult parameters = run_file(dir, "e.test.yaml",
+                                         "format: 1\nrun: {state: Decision}\nparameters:\n  outcome: [a]\n  "
+                                         "expression: \"'a'\"\nexpect: {status: finished}\n");
+  EXPECT_EQ(located(parameters.diagnostics),
+            (std::vector<std::string>{
+                "4:3: parameter-unknown: state 'Decision' has no parameter 'outcome': did you mean 'outcomes'?",
+                "2:6: parameter-missing: state 'Decision': parameter 'outcomes' has no value and no default: give it "
+                "one under 'parameters:'",
+            }));
+  const TestResult expectations =
+      run_file(dir, "c.test.yaml", "format: 1\nrun: {state: Wait}\nexpect: {outcome: finished, outputs: {data: 1}}\n");
   EXPECT_EQ(located(expectations.diagnostics),
             (std::vector<std::string>{"3:19: bad-value: 'finished' is not an outcome of Wait (its outcomes: done)",
                                       "3:39: bad-value: 'data' is not an output key of Wait (its output keys: none)"}));
@@ -368,12 +387,14 @@ root:
   states:
     - {name: wait, implementation: Wait, transitions: {done: nowhere}}
 )");
-  const TestResult r = run_file(dir, "broken.test.yaml", "format: 1\nrun: {behavior: broken.yaml}\nexpect: {outcome: done}\n");
+  const TestResult r =
+      run_file(dir, "broken.test.yaml", "format: 1\nrun: {behavior: broken.yaml}\nexpect: {outcome: done}\n");
   ASSERT_EQ(r.verdict, Verdict::error);
   ASSERT_FALSE(r.diagnostics.empty());
   EXPECT_EQ(r.diagnostics[0].file, doc.string());
   EXPECT_EQ(r.diagnostics[0].where.line, 8u);
-  const TestResult missing = run_file(dir, "missing.test.yaml", "format: 1\nrun: {behavior: gone.yaml}\nexpect: {outcome: done}\n");
+  const TestResult missing =
+      run_file(dir, "missing.test.yaml", "format: 1\nrun: {behavior: gone.yaml}\nexpect: {outcome: done}\n");
   ASSERT_EQ(missing.diagnostics.size(), 1u);
   EXPECT_EQ(missing.diagnostics[0].code, "file-unreadable");
   EXPECT_EQ(missing.diagnostics[0].where.line, 2u);  // where the test names it
@@ -439,7 +460,7 @@ expect: {outcome: done}
             (std::vector<std::string>{
                 "6:5: substitute-mismatch: the substitute for /ask returns 'answered', which /ask does not have (its "
                 "outcomes: received, aborted)",
-                "6:46: substitute-mismatch: the substitute for /ask writes 'value', which is not an output key of "
+                "6:47: substitute-mismatch: the substitute for /ask writes 'value', which is not an output key of "
                 "/ask (its output keys: data)",
                 "4:5: substitute-unused: there is no state at /wiat to substitute: did you mean /wait?",
                 "5:5: substitute-unused: no state uses implementation 'Navigate', so nothing is substituted",
@@ -514,9 +535,9 @@ TEST(Reports, JUnitXmlCountsAndEscapes) {
   failed.differences.push_back({"outcome", "'x'", "'y & z'", {3, 5}, {"  line <1>"}});
   TestResult invalid = invalid_test(parse_test("format: 1\n", "t/bad.test.yaml"));
   const std::string xml = junit_xml({passed, failed, invalid});
-  EXPECT_EQ(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"3\" failures=\"1\" errors=\"1\"",
-                      0),
-            0u)
+  EXPECT_EQ(
+      xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites tests=\"3\" failures=\"1\" errors=\"1\"", 0),
+      0u)
       << xml;
   EXPECT_NE(xml.find("<testcase name=\"a &lt;b&gt; &amp; &quot;c&quot;\" classname=\"t\" file=\"t/f.test.yaml\""),
             std::string::npos)

@@ -74,7 +74,7 @@ struct RunOptions {
   /// Events shown before and after a difference.
   std::size_t context_events = 5;
   /// More ticks than this at one simulated instant means the behavior never lets time pass (a
-  /// state with rate 0 that never finishes): the run stops and the test fails.
+  /// state ticking more than 1e9 times a second has a period of 0): the run stops and the test fails.
   std::size_t max_ticks_per_instant = 10'000;
 };
 
