@@ -154,8 +154,8 @@ private:
     switch (test_.target.kind) {
       case TargetKind::compiled:
         error("not-supported",
-              "compiled behaviors come with code generation, which this Tandem does not have yet: test the "
-              "behavior's document with 'behavior: FILE'",
+              "tests do not run behaviors compiled by code generation yet: test the document it was generated "
+              "from with 'behavior: FILE' (its manual sections do not run then)",
               test_.target.where);
         return false;
       case TargetKind::state: behavior_ = build_state(); break;

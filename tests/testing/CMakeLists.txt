@@ -13,4 +13,9 @@ if(TARGET tandem)
   add_test(NAME tandem-test-command
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/command_test.sh $<TARGET_FILE:tandem> ${PROJECT_SOURCE_DIR})
   set_tests_properties(behavior-tests tandem-test-command PROPERTIES LABELS testing TIMEOUT 120)
+  # Example behaviors of the simulated site use its states: its plugin is on the search path when
+  # it is built, as for a user who passes --plugin-path.
+  if(TARGET tandem_sim_states)
+    set_tests_properties(behavior-tests PROPERTIES ENVIRONMENT "TANDEM_PLUGIN_PATH=${TANDEM_SIM_PLUGIN_DIR}")
+  endif()
 endif()
