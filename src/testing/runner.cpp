@@ -375,7 +375,7 @@ private:
   /// does not fit is said in `why` (a substitute may well replace nothing in it).
   bool substitute(Container& root, bool first, std::string* why) {
     std::vector<bool> used;
-    auto diagnostics = detail::apply_substitutes(root, test_.substitutes, test_.file, used);
+    auto diagnostics = detail::apply_substitutes(root, test_.substitutes, test_.file, used, waiting_);
     const bool ok = diagnostics.empty();
     if (!first) {
       if (!ok && why) *why = diagnostics.front().message;
@@ -466,12 +466,14 @@ private:
 
   /// Whether only an operator who will not come could move the behavior on: no step is left that
   /// could run (the next one waits for an event that no tick will bring), and every active state
-  /// waits for an answer. Such a state still ticks at its rate, so the schedule alone does not say.
+  /// waits for an answer or is a substitute that returns nothing. Such a state still ticks at its
+  /// rate, so the schedule alone does not say.
   [[nodiscard]] bool waits_for_operator() {
     if (next_step_ < test_.script.size() && step_due()) return false;
     const auto active = behavior_->active_states();
-    return !active.empty() && std::all_of(active.begin(), active.end(), [](const Node* n) {
-      return !n->is_container() && static_cast<const Leaf*>(n)->input_request().has_value();
+    return !active.empty() && std::all_of(active.begin(), active.end(), [&](const Node* n) {
+      return !n->is_container() &&
+             (static_cast<const Leaf*>(n)->input_request().has_value() || waiting_->count(n->path()) > 0);
     });
   }
 
@@ -599,6 +601,7 @@ private:
       if (n->held()) s += " holds " + quoted(n->outcomes()[n->held().index()]);
       if (n->locked()) s += " (locked)";
       if (!n->is_container() && static_cast<const Leaf*>(n)->input_request()) s += " waits for input";
+      if (waiting_->count(n->path())) s += " (a substitute that returns nothing)";
       state += (state.empty() ? "" : ", ") + s;
     }
     if (behavior_->paused()) state += (state.empty() ? "" : ", ") + std::string("paused");
@@ -728,7 +731,8 @@ private:
   model::BehaviorSet library_;
   std::shared_ptr<const model::Document> document_;
   std::map<std::string, std::shared_ptr<const model::Document>> switch_documents_;
-  std::vector<std::unique_ptr<Behavior>> retired_;  // versions switched away from
+  std::shared_ptr<detail::Waiting> waiting_ = std::make_shared<detail::Waiting>();  // shared with the substitutes
+  std::vector<std::unique_ptr<Behavior>> retired_;                                  // versions switched away from
   std::unique_ptr<Behavior> behavior_;
   std::size_t next_step_ = 0;
   Time armed_at_{};

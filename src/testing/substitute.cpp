@@ -34,12 +34,20 @@ std::string ordinal(std::size_t n) {
 class SubstituteState final : public State {
 public:
   SubstituteState(std::shared_ptr<const std::vector<SubstituteEntry>> entries, std::string replaced,
-                  std::vector<std::string> input_keys)
-      : entries_(std::move(entries)), replaced_(std::move(replaced)), input_keys_(std::move(input_keys)) {}
+                  std::vector<std::string> input_keys, std::shared_ptr<Waiting> waiting)
+      : entries_(std::move(entries)),
+        replaced_(std::move(replaced)),
+        input_keys_(std::move(input_keys)),
+        waiting_(std::move(waiting)) {}
 
   void on_enter(Context& ctx) override {
     ++entered_;
     current_ = &(*entries_)[std::min(entered_, entries_->size()) - 1];
+    if (current_->outcome) {
+      waiting_->erase(ctx.path());
+    } else {
+      waiting_->insert(ctx.path());
+    }
     deadline_ = ctx.now() + current_->after;
     paused_ = false;
     std::string message = "substitute for " + replaced_ + ", entered the " + ordinal(entered_) + " time: ";
@@ -66,6 +74,9 @@ public:
     return ctx.outcome(*current_->outcome);
   }
 
+  void on_exit(Context& ctx) override { waiting_->erase(ctx.path()); }
+  void on_stop(Context& ctx) override { waiting_->erase(ctx.path()); }
+
   void on_pause(Context& ctx) override {
     paused_at_ = ctx.now();
     paused_ = true;
@@ -79,6 +90,7 @@ private:
   std::shared_ptr<const std::vector<SubstituteEntry>> entries_;
   std::string replaced_;
   std::vector<std::string> input_keys_;
+  std::shared_ptr<Waiting> waiting_;
   std::size_t entered_ = 0;
   const SubstituteEntry* current_ = nullptr;
   Time deadline_{};
@@ -94,8 +106,9 @@ std::string list(const std::vector<std::string>& names) {
 
 class Substitution {
 public:
-  Substitution(const std::vector<Substitute>& substitutes, const std::string& file, std::vector<bool>& used)
-      : substitutes_(substitutes), file_(file), used_(used) {
+  Substitution(const std::vector<Substitute>& substitutes, const std::string& file, std::vector<bool>& used,
+               std::shared_ptr<Waiting> waiting)
+      : substitutes_(substitutes), file_(file), used_(used), waiting_(std::move(waiting)) {
     for (const auto& s : substitutes_)
       entries_.push_back(std::make_shared<const std::vector<SubstituteEntry>>(s.entries));
   }
@@ -169,8 +182,9 @@ private:
     for (const auto& k : node.output_keys()) implementation->spec.output_keys.push_back({k, ""});
     const std::string who =
         node.is_container() ? "container " + path : static_cast<const Leaf&>(node).implementation().name;
-    implementation->create = [entries = entries_[index], who, inputs = node.input_keys()](const Parameters&) {
-      return std::make_unique<SubstituteState>(entries, who, inputs);
+    implementation->create = [entries = entries_[index], who, inputs = node.input_keys(),
+                              waiting = waiting_](const Parameters&) {
+      return std::make_unique<SubstituteState>(entries, who, inputs, waiting);
     };
     auto leaf = std::make_unique<Leaf>(std::move(implementation), Parameters{});
     std::vector<std::optional<Autonomy>> autonomy;
@@ -183,6 +197,7 @@ private:
   const std::string& file_;
   std::vector<bool>& used_;
   std::vector<std::shared_ptr<const std::vector<SubstituteEntry>>> entries_;
+  std::shared_ptr<Waiting> waiting_;
   std::set<std::string> said_;
 };
 
@@ -198,9 +213,10 @@ void collect(const Container& container, const std::string& path, std::vector<st
 }  // namespace
 
 std::vector<Diagnostic> apply_substitutes(Container& root, const std::vector<Substitute>& substitutes,
-                                          const std::string& file, std::vector<bool>& used) {
+                                          const std::string& file, std::vector<bool>& used,
+                                          const std::shared_ptr<Waiting>& waiting) {
   used.assign(substitutes.size(), false);
-  Substitution s(substitutes, file, used);
+  Substitution s(substitutes, file, used, waiting);
   s.walk(root, "/");
   return std::move(s.diagnostics);
 }

@@ -5,6 +5,11 @@ if(TESTING_TESTS)
   tandem_test(tandem-testing-tests SOURCES ${TESTING_TESTS} LIBS tandem_testing LABELS testing)
   # The example behaviors and their test files are test data.
   target_compile_definitions(tandem-testing-tests PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Example behaviors of the simulated site use its states' plugin.
+  if(TARGET tandem_sim_states)
+    target_compile_definitions(tandem-testing-tests PRIVATE TANDEM_EXAMPLE_PLUGINS="${TANDEM_SIM_PLUGIN_DIR}")
+    add_dependencies(tandem-testing-tests tandem_sim_states)
+  endif()
 endif()
 if(TARGET tandem)
   add_test(NAME behavior-tests

@@ -46,7 +46,8 @@ TEST(ExampleTests, EveryExampleBehaviorHasTestsWithSubstitutesAndScriptedOperato
     if (!t.script.empty()) scripted.insert(t.target.file);
   }
   for (const auto& d : documents) {
-    EXPECT_TRUE(tested.count(d)) << d << " has no test file";
+    EXPECT_TRUE(tested.count(d)) << d << " has no test file: add one to examples/behaviors/tests/ "
+                                 << "(docs/behavior-tests.md)";
   }
   EXPECT_GE(substituted.size(), 3u);
   EXPECT_GE(scripted.size(), 3u);

@@ -252,6 +252,30 @@ TEST(Runner, AWaitingBehaviorIsRunningAndSaysWhatItWaitsFor) {
                                 "and no operator step left to move it on (active: /ask waits for input)"}));
 }
 
+TEST(Runner, ASubstituteThatReturnsNothingWaitsForTheOperator) {
+  const Greeter dir;
+  const TestResult r = run_file(dir, "idle.test.yaml", R"(format: 1
+run: {behavior: greeter.yaml}
+substitutes: [{path: /wait}]
+expect: {outcome: done}
+)");
+  EXPECT_EQ(r.ended, Time{});
+  EXPECT_EQ(differences(r), (std::vector<std::string>{
+                                "status: expected finished with 'done', got waiting at 0.000 s with nothing scheduled "
+                                "and no operator step left to move it on (active: /wait (a substitute that returns "
+                                "nothing))"}));
+  // The operator moves it on.
+  const TestResult forced = run_file(dir, "forced.test.yaml", R"(format: 1
+run: {behavior: greeter.yaml}
+substitutes: [{path: /wait}]
+operator:
+  - {at: 2, do: force, outcome: done}
+expect: {status: running, events: [{event: exited, path: /wait, outcome: done, at: 2}, input /ask]}
+)");
+  EXPECT_TRUE(forced.passed()) << format_result(forced);
+  EXPECT_EQ(forced.ended, std::chrono::seconds(2));
+}
+
 TEST(Runner, TheTimeLimitStopsTheRun) {
   const Scratch dir;
   const TestResult r = run_file(dir, "limit.test.yaml", R"(format: 1

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tandem/model/plugin.hpp"
 #include "tandem/states/generic.hpp"
 #include "tandem/testing/runner.hpp"
 #include "tandem/testing/test_file.hpp"
@@ -24,8 +25,8 @@ class Scratch {
 public:
   Scratch() {
     static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            ("tandem-testing-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    path_ =
+        fs::temp_directory_path() / ("tandem-testing-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -49,18 +50,25 @@ private:
   fs::path path_;
 };
 
-/// The generic states.
+/// The generic states, and the plugins the example behaviors use when they are built (the
+/// simulated site's states), as `tandem test examples` has them.
 inline const StateRegistry& library() {
   static const StateRegistry registry = [] {
     StateRegistry r;
     states::register_generic_states(r);
+#ifdef TANDEM_EXAMPLE_PLUGINS
+    const model::PluginReport report = model::load_plugins(r, {fs::path(TANDEM_EXAMPLE_PLUGINS)});
+    if (!report.ok()) ADD_FAILURE() << report.summary(false);
+#endif
     return r;
   }();
   return registry;
 }
 
 /// The example behaviors and their tests.
-inline fs::path examples() { return fs::path(TANDEM_SOURCE_DIR) / "examples"; }
+inline fs::path examples() {
+  return fs::path(TANDEM_SOURCE_DIR) / "examples";
+}
 
 /// Parses `text` as the test file `file`; the test fails when it does not read.
 inline TestFile parsed(const std::string& text, const std::string& file = "test.test.yaml") {
