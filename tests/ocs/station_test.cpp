@@ -392,6 +392,106 @@ TEST(Station, AStartSendsTheWholeDocumentWhenTheRobotsVersionIsNotKnownOrNotTheO
   EXPECT_FALSE(station.log.contains("sending the whole document"));
 }
 
+TEST(Station, ABrokenClientMessageGetsAClearErrorAndNothingIsLost) {
+  Site site;
+  StationUnderTest station(site.options());
+  start_on_robot(site.robot->port(), "Patrol");
+  ASSERT_TRUE(mirrors(station, *site.robot));
+  JsonClient browser(station.port(), kOperatorToken);
+  ASSERT_EQ(browser.welcome()["type"], "welcome") << browser.welcome().dump();
+  JsonClient watcher(station.port(), kObserverToken);
+  ASSERT_EQ(watcher.welcome()["type"], "welcome");
+  const auto error_for = [&](const auto& send) {
+    send();
+    const std::optional<Value> f =
+        browser.next_where([](const Value& v) { return v["type"] == "feedback" && v["command"] == 0; });
+    return f ? (*f)["reason"].get<std::string>() : std::string("(no feedback)");
+  };
+  // Each broken message gets a feedback for command 0 that says what and where.
+  std::string reason = error_for([&] { browser.send_text(R"({"type": "autonomy", "id": 3, "level": )"); });
+  EXPECT_NE(reason.find("malformed message"), std::string::npos) << reason;
+  reason = error_for([&] { browser.send(Value{{"type", "warp"}, {"id", 4}}); });
+  EXPECT_NE(reason.find("warp"), std::string::npos) << reason;
+  reason = error_for([&] { browser.send(Value{{"type", "autonomy"}, {"id", 5}, {"level", "maximum"}}); });
+  EXPECT_NE(reason.find("autonomy.level"), std::string::npos) << reason;
+  reason = error_for([&] { browser.send(Value{{"type", "pause"}}); });
+  EXPECT_NE(reason.find("pause.id"), std::string::npos) << reason;
+  reason = error_for([&] { browser.send_binary(std::string("\xc1\x00\xff", 3)); });
+  EXPECT_NE(reason.find("malformed message"), std::string::npos) << reason;
+  reason = error_for([&] { browser.send(Value{{"type", "transition"}, {"state", 1}, {"outcome", 0}}); });
+  EXPECT_NE(reason.find("transition"), std::string::npos) << reason;
+  reason = error_for([&] {
+    browser.send(Value{{"type", "hello"}, {"version", 1}, {"token", kSupervisorToken}, {"encoding", "json"}});
+  });
+  EXPECT_NE(reason.find("hello"), std::string::npos) << reason;  // no second hello: the role stays
+  EXPECT_TRUE(station.log.contains("malformed message"));
+
+  // The session goes on, with its own role; nothing reached the robot; the others saw nothing odd.
+  browser.send(Value{{"type", "lock"}, {"id", 6}, {"path", "/first"}});
+  auto f = browser.next_where([](const Value& v) { return v["type"] == "feedback" && v["command"] == 6; });
+  ASSERT_TRUE(f);
+  EXPECT_EQ((*f)["accepted"], false);
+  EXPECT_NE((*f)["reason"].get<std::string>().find("supervisor"), std::string::npos) << f->dump();
+  browser.send(Value{{"type", "force"}, {"id", 7}, {"path", "/first"}, {"outcome", "next"}});
+  f = browser.next_where([](const Value& v) { return v["type"] == "feedback" && v["command"] == 7; });
+  ASSERT_TRUE(f);
+  EXPECT_EQ((*f)["accepted"], true) << f->dump();
+  ASSERT_TRUE(watcher.next_where([](const Value& v) { return v["type"] == "transition" && v["path"] == "/first"; }));
+  ASSERT_TRUE(mirrors(station, *site.robot));
+  // The broken autonomy command did nothing: the robot's default level, as its heartbeat says.
+  EXPECT_TRUE(eventually([&] { return station->mirror()["autonomy"] == "high"; })) << station->mirror().dump();
+  EXPECT_EQ(station->status()["clients"].size(), 2u);
+}
+
+TEST(Station, AWrongTokenOrAWrongFirstMessageIsRefusedAndTheStationGoesOn) {
+  Site site;
+  StationUnderTest station(site.options());
+  ASSERT_TRUE(eventually([&] { return station->connected(); }));
+  JsonClient kept(station.port(), kObserverToken);
+  ASSERT_EQ(kept.welcome()["type"], "welcome");
+  struct Case {
+    std::string first;  // the first message
+    const char* code;
+    const char* says;
+  };
+  const std::vector<Case> cases = {
+      {R"({"type": "hello", "version": 1, "token": "nobody-has-this-token-1234", "encoding": "json"})", "token",
+       "unknown token"},
+      {R"({"type": "hello", "version": 1, "token": "", "encoding": "json"})", "token", "no token"},
+      {R"({"type": "hello", "version": 1, "encoding": "json"})", "malformed", "hello.token: missing"},
+      {R"({"type": "hello", "version": 7, "token": ")" + kOperatorToken + R"(", "encoding": "json"})", "version",
+       "version 7"},
+      {R"({"type": "attach", "id": 1})", "not_hello", "must be hello"},
+      {R"({"type": "hello", "version": 1, "tok)", "malformed", "first message is broken"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.first);
+    link::testing::RawWebSocket ws(station.port());
+    ASSERT_TRUE(ws.upgraded());
+    ASSERT_TRUE(ws.send_text(c.first));
+    const auto frame = ws.receive(kPatience);
+    ASSERT_TRUE(frame);
+    const Value refusal = Value::parse(frame->payload, nullptr, false);
+    EXPECT_EQ(refusal["type"], "refusal") << frame->payload;
+    EXPECT_EQ(refusal["code"], c.code) << frame->payload;
+    EXPECT_NE(refusal.value("reason", "").find(c.says), std::string::npos) << frame->payload;
+    const auto close = ws.receive(kPatience);
+    ASSERT_TRUE(close);
+    EXPECT_EQ(close->close_code(), 1008);
+    EXPECT_TRUE(ws.wait_closed(kPatience));
+  }
+  // Over HTTP: 401 with the way to authenticate; the station is the same afterwards.
+  const auto r = http(station.port(), "GET", "/api/mirror", "nobody-has-this-token-1234");
+  EXPECT_EQ(r.status, 401);
+  EXPECT_EQ(r.json()["error"], "unknown token");
+  EXPECT_NE(r.header("www-authenticate").find("Bearer"), std::string::npos);
+  EXPECT_EQ(http(station.port(), "GET", "/api/status", kObserverToken).status, 200);
+  EXPECT_TRUE(station->connected());
+  EXPECT_EQ(station->status()["clients"].size(), 1u);  // only the one that said hello properly
+  start_on_robot(site.robot->port(), "Patrol");
+  ASSERT_TRUE(kept.next_where([](const Value& v) { return v["type"] == "status" && v["status"] == "started"; }));
+}
+
 TEST(Station, CommandsOverHttpGetTheRobotsFeedback) {
   Site site;
   StationUnderTest station(site.options());

@@ -307,6 +307,9 @@ public:
   /// The welcome (or refusal) the station answered the hello with; null when none.
   [[nodiscard]] const Value& welcome() const noexcept { return welcome_; }
   void send(const Value& message) { ws_.send_text(message.dump()); }
+  /// Any text frame, broken or not; and any binary frame.
+  void send_text(const std::string& text) { ws_.send_text(text); }
+  void send_binary(const std::string& bytes) { ws_.send_binary(bytes); }
   /// The next message, nullopt when none came in time.
   [[nodiscard]] std::optional<Value> next(std::chrono::milliseconds patience = kPatience) {
     const auto frame = ws_.receive(patience);
