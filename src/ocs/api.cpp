@@ -465,6 +465,29 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
   sent_[sid] = record;
 }
 
+void Station::Impl::start_for_client(const link::SessionInfo& session, CommandId command, const link::Start& start) {
+  HttpRequest request;
+  request.method = "POST";
+  request.path = "/api/start";
+  Value body = {{"behavior", start.behavior}, {"parameters", start.parameters}, {"inputs", start.inputs}};
+  if (start.autonomy) body["autonomy"] = std::string(to_string(*start.autonomy));
+  request.body = body.dump();
+  const link::SessionId to = session.id;
+  start_route(request, [this, to, command](const HttpResponse& response) {
+    const Value j = Value::parse(response.body, nullptr, false);
+    const bool accepted = response.status == 200 && j.value("accepted", false);
+    std::string reason = j.value("error", j.value("reason", std::string()));
+    if (accepted) {
+      const std::string sent = j.value("sent", std::string());
+      reason = "the station's version " + j.value("hash", std::string()) +
+               (sent == "patch"  ? ", sent as a patch of " + std::to_string(j.value("operations", 0)) + " operation(s)"
+                : sent == "name" ? ", the robot's own"
+                                 : ", sent whole");
+    }
+    feedback(to, {command, accepted, reason});
+  });
+}
+
 void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
   const Value body = Value::parse(request.body, nullptr, false);
   if (body.is_discarded() || !body.is_object()) {

@@ -414,6 +414,12 @@ void Station::Impl::on_client_message(const link::SessionInfo& session, link::Me
     server_->send(session.id, Outgoing{*admission.feedback, std::nullopt});
     return;
   }
+  // A start by name starts the station's version, the one operators edit (as POST /api/start).
+  if (const auto* start = std::get_if<link::Start>(&message);
+      client_ && start && std::holds_alternative<std::monostate>(start->revision) && start->hash.empty() &&
+      library_.find_by_name(start->behavior)) {
+    return start_for_client(session, id, *start);
+  }
   const std::lock_guard lock(mutex_);
   const link::MessageType type = link::type_of(message);
   const bool local = type == link::MessageType::attach || type == link::MessageType::sync ||

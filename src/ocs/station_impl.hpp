@@ -103,6 +103,9 @@ private:
   [[nodiscard]] HttpResponse check_route(const HttpRequest& request);
   [[nodiscard]] HttpResponse format_route(const HttpRequest& request);
   void start_route(const HttpRequest& request, Respond respond);
+  /// A protocol client's start by name of a behavior the station's library has: the same procedure
+  /// as POST /api/start, answered with a feedback.
+  void start_for_client(const link::SessionInfo& session, CommandId command, const link::Start& start);
   void switch_route(const HttpRequest& request, Respond respond);
   void command_route(const HttpRequest& request, link::Role role, Respond respond);
   [[nodiscard]] Value structure_json() const;

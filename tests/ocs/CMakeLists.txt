@@ -22,3 +22,8 @@ if(TARGET tandem-ocs-tests AND TARGET tandem-codegen-patrol-v1)
 else()
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/compiled_test.cpp PROPERTIES HEADER_FILE_ONLY ON)
 endif()
+# With the tandem command built: the onboard, the station and the operators as separate processes.
+if(TARGET tandem)
+  add_test(NAME ocs.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tandem> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ocs.cli PROPERTIES LABELS ocs TIMEOUT 600)
+endif()

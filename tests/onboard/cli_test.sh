@@ -5,107 +5,27 @@
 # onboard cleanly. Every process started here is killed on exit, whatever happened.
 #
 #   cli_test.sh TANDEM_BINARY SOURCE_DIR
-set -u
-
 tandem=$1
 source_dir=$2
-work=$(mktemp -d "${TMPDIR:-/tmp}/tandem-cli-test.XXXXXX")
-pids=()
-
-cleanup() {
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null; done
-  wait 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM HUP
-
-fail() {
-  echo "FAIL: $*"
-  for log in onboard.log watch.log; do
-    [ -s "$work/$log" ] && sed "s/^/  $log: /" "$work/$log" | tail -n 40
-  done
-  exit 1
-}
-
-# Polls a command for up to 20 s; true as soon as it succeeds.
-eventually() {
-  for _ in $(seq 200); do
-    "$@" >/dev/null 2>&1 && return 0
-    sleep 0.1
-  done
-  return 1
-}
+name=cli-test
+# shellcheck source=../support/cli.sh
+. "$source_dir/tests/support/cli.sh"
+logs=(onboard.log watch.log)
 
 # ---- the robot's side ----------------------------------------------------------------------------
 
-supervisor=3f9a0c2e6b7d41e8a5c0f2d9e4b1a7c3
-operator=b8e1d4c7a2f5093e6d1c8b4a7f2e5d90
-observer=0c7d2e9f4a1b8c3d6e5f0a9b2c7d4e1f
-umask 077
-printf '%s supervisor Alice\n%s operator Bob\n%s observer Carol\n' "$supervisor" "$operator" "$observer" \
-  >"$work/tokens"
-for role in supervisor operator observer; do echo "${!role}" >"$work/$role.token"; done
-echo "ffffffffffffffffffffffffffffffff" >"$work/stranger.token"
-
+tokens=$work
+make_tokens "$work" 3f9a0c2e
 mkdir "$work/library" "$work/edits"
 cp "$source_dir"/examples/behaviors/*.yaml "$work/library/"
-cat >"$work/library/ask_then_hold.yaml" <<'EOF'
-format: 1
-name: Ask Then Hold
-description: Asks the operator, then holds until told otherwise.
-author: Tandem tests
-date: "2026-01-15"
-interface:
-  outcomes: [finished, aborted]
-userdata:
-  target: checkpoint 2
-root:
-  container: state_machine
-  initial: ask
-  states:
-    - name: ask
-      implementation: OperatorDecision
-      parameters:
-        outcomes: [proceed, abort]
-        suggestion: proceed
-      transitions: {proceed: hold, abort: aborted}
-      autonomy: {proceed: high}
-      rate: 20
-    - name: hold
-      implementation: Wait
-      parameters:
-        seconds: 100000
-      transitions: {done: finished}
-      rate: 20
-EOF
+write_ask_then_hold "$work/library/ask_then_hold.yaml"
 
 "$tandem" onboard --port 0 --port-file "$work/port" --tokens "$work/tokens" --library "$work/library" \
   --robot cli-robot >"$work/onboard.log" 2>&1 &
 onboard=$!
 pids+=("$onboard")
-eventually test -s "$work/port" || fail "the onboard wrote no port file"
-url="ws://127.0.0.1:$(cat "$work/port")/"
-
-# op ROLE ARGS...: runs tandem op with ROLE's token; its output in $out, its exit code in $code.
-op() {
-  local role=$1
-  shift
-  out=$("$tandem" op --connect "$url" --token-file "$work/$role.token" --timeout 20 "$@" 2>&1)
-  code=$?
-}
-# expect CODE ROLE ARGS...: runs op and checks the exit code.
-expect() {
-  local want=$1
-  shift
-  op "$@"
-  [ "$code" -eq "$want" ] || fail "tandem op $* exited $code, not $want: $out"
-}
-contains() { grep -qF -- "$1" <<<"$out" || fail "expected '$1' in: $out"; }
-status_shows() {
-  op observer status && grep -qF -- "$1" <<<"$out"
-}
-watch_shows() { grep -qF -- "$1" "$work/watch.log"; }
+wait_for_port "$work/port"
+url="ws://127.0.0.1:$port/"
 
 # An observer watches everything from here on.
 "$tandem" op --connect "$url" --token-file "$work/observer.token" watch >"$work/watch.log" 2>&1 &
