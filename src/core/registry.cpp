@@ -1,13 +1,13 @@
 #include "tandem/core/registry.hpp"
 
 #include <algorithm>
+#include <vector>
+
+#include "tandem/core/edit_distance.hpp"
 
 namespace tandem {
 
-namespace {
-
-/// Levenshtein distance, for "did you mean" suggestions.
-std::size_t distance(std::string_view a, std::string_view b) {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -21,8 +21,6 @@ std::size_t distance(std::string_view a, std::string_view b) {
   }
   return row[b.size()];
 }
-
-}  // namespace
 
 void StateRegistry::add(std::shared_ptr<const Implementation> implementation) {
   if (!implementation) throw LogicError("cannot register a null state implementation");
@@ -47,7 +45,7 @@ std::shared_ptr<const Implementation> StateRegistry::at(std::string_view name) c
   std::string best;
   std::size_t best_distance = 4;
   for (const auto& [known, impl] : implementations_) {
-    const std::size_t d = distance(name, known);
+    const std::size_t d = edit_distance(name, known);
     if (d < best_distance) {
       best_distance = d;
       best = known;

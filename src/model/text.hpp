@@ -6,10 +6,12 @@
 #include <string>
 #include <string_view>
 
+#include "tandem/core/edit_distance.hpp"
+
 namespace tandem::model::detail {
 
 /// The Levenshtein distance of two texts.
-[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
+using tandem::edit_distance;  // one Levenshtein distance, core's
 
 /// The name of `known` closest to `word`, within two edits; "" when none is that close.
 template <typename Names>
