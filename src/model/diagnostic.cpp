@@ -8,6 +8,10 @@ namespace tandem::model {
 std::string format(const Diagnostic& d) {
   std::string out;
   if (!d.file.empty()) out += d.file + ":";
+  if (!d.pointer.empty()) {
+    if (!out.empty()) out.pop_back();  // "source#/root/states/3: "
+    out += "#" + d.pointer + ":";
+  }
   if (d.where.known()) out += std::to_string(d.where.line) + ":" + std::to_string(d.where.column) + ":";
   if (!out.empty()) out += ' ';
   out += to_string(d.severity);
@@ -29,6 +33,7 @@ Value to_json(std::span<const Diagnostic> diagnostics) {
     item["file"] = d.file;
     item["line"] = d.where.line;
     item["column"] = d.where.column;
+    item["pointer"] = d.pointer;
     out.push_back(std::move(item));
   }
   return out;

@@ -1,6 +1,18 @@
 #include "tandem/model/document.hpp"
 
+#include <algorithm>
+
 namespace tandem::model {
+
+namespace {
+
+/// Lists read from mappings: the same entries in any order (see the header comment).
+template <typename T>
+bool same_entries(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a == b || std::is_permutation(a.begin(), a.end(), b.begin()));
+}
+
+}  // namespace
 
 std::string_view to_string(ParameterType type) noexcept {
   switch (type) {
@@ -64,10 +76,25 @@ std::optional<ContainerKind> parse_container_kind(std::string_view text) noexcep
   return std::nullopt;
 }
 
+bool ContainerLayout::operator==(const ContainerLayout& other) const {
+  return same_entries(outcomes, other.outcomes) && notes == other.notes;
+}
+
+bool ConcurrencyCondition::operator==(const ConcurrencyCondition& other) const {
+  return outcome == other.outcome && same_entries(when, other.when);
+}
+
 bool Container::operator==(const Container& other) const {
   return kind == other.kind && outcomes == other.outcomes && input_keys == other.input_keys &&
-         output_keys == other.output_keys && userdata == other.userdata && initial == other.initial &&
+         output_keys == other.output_keys && same_entries(userdata, other.userdata) && initial == other.initial &&
          states == other.states && conditions == other.conditions && layout == other.layout;
+}
+
+bool State::operator==(const State& other) const {
+  return name == other.name && kind == other.kind && implementation == other.implementation &&
+         same_entries(parameters, other.parameters) && container == other.container &&
+         same_entries(transitions, other.transitions) && same_entries(autonomy, other.autonomy) &&
+         same_entries(remapping, other.remapping) && rate_hz == other.rate_hz && position == other.position;
 }
 
 const State* Container::find(std::string_view state_name) const noexcept {
@@ -94,7 +121,7 @@ const Transition* State::transition(std::string_view outcome) const noexcept {
 bool Document::operator==(const Document& other) const {
   return format == other.format && name == other.name && description == other.description && author == other.author &&
          date == other.date && tags == other.tags && parameters == other.parameters && interface == other.interface &&
-         userdata == other.userdata && root == other.root;
+         same_entries(userdata, other.userdata) && root == other.root;
 }
 
 const BehaviorParameter* Document::parameter(std::string_view parameter_name) const noexcept {

@@ -2,9 +2,13 @@
 
 #include <cstdio>
 
+#include "reader.hpp"
+
 namespace tandem::model {
 
 namespace {
+
+using detail::Event;
 
 Value names(const std::vector<Name>& list) {
   Value out = Value::array();
@@ -77,54 +81,202 @@ void container_fields(Value& out, const Container& c, bool root) {
   out["states"] = std::move(states);
 }
 
-/// JSON is YAML's flow syntax; the one thing JSON cannot say is a tag, so {"$param": NAME} is
-/// written back as `!param NAME`. One element per line keeps the diagnostics' lines meaningful.
-void emit(std::string& out, const Value& v, int depth) {
-  const auto newline = [&](int d) {
-    out += '\n';
-    out.append(static_cast<std::size_t>(2 * d), ' ');
-  };
-  if (v.is_object()) {
-    if (v.size() == 1 && v.contains("$param") && v["$param"].is_string()) {
-      out += "!param ";
-      out += v["$param"].dump();
-      return;
-    }
-    if (v.empty()) {
-      out += "{}";
-      return;
-    }
-    out += '{';
-    bool first = true;
-    for (const auto& [k, x] : v.items()) {
-      if (!first) out += ',';
-      first = false;
-      newline(depth + 1);
-      out += Value(k).dump();
-      out += ": ";
-      emit(out, x, depth + 1);
-    }
-    newline(depth);
-    out += '}';
-  } else if (v.is_array()) {
-    if (v.empty()) {
-      out += "[]";
-      return;
-    }
-    out += '[';
-    bool first = true;
-    for (const auto& x : v) {
-      if (!first) out += ',';
-      first = false;
-      newline(depth + 1);
-      emit(out, x, depth + 1);
-    }
-    newline(depth);
-    out += ']';
-  } else {
-    out += v.dump();
+/// A JSON value as the reader's events (see reader.hpp for what a source provides): a walk with an
+/// explicit stack, so that skipping a node costs nothing. Every member and item visited leaves a
+/// step in a trail; a place is its index, turned into a JSON Pointer only for a message.
+class JsonSource {
+public:
+  using Place = std::uint32_t;
+  static constexpr bool unique_keys = true;
+  static constexpr std::string_view reference_syntax = R"({"$param": NAME})";
+  static constexpr std::string_view document_shape = R"(an object with "format": 1)";
+  static constexpr std::string_view format_hint = R"("format": 1)";
+
+  JsonSource(const Value& root, const std::string& source, std::vector<Diagnostic>& out) : source_(source), out_(out) {
+    trail_.reserve(4096);
+    trail_.push_back({no_parent, 0, nullptr});
+    enter(root, 0);
   }
-}
+
+  bool next() {
+    if (stack_.empty()) {
+      type_ = Event::none;
+      return false;
+    }
+    Frame& f = stack_.back();
+    if (f.object) {
+      if (f.at_value) {
+        f.at_value = false;
+        const Value& v = f.it.value();
+        ++f.it;
+        enter(v, key_place_);
+        return true;
+      }
+      if (f.it == f.end) return leave(Event::mapping_end);
+      key_place_ = step(f.place, 0, &f.it.key());
+      f.at_value = true;
+      type_ = Event::scalar;
+      place_ = key_place_;
+      key_ = &f.it.key();
+      node_ = nullptr;
+      reference_ = false;
+      return true;
+    }
+    if (f.it == f.end) return leave(Event::sequence_end);
+    const Value& v = *f.it;
+    ++f.it;
+    const Place p = step(f.place, f.index++, nullptr);
+    enter(v, p);
+    return true;
+  }
+
+  [[nodiscard]] static constexpr bool fatal() noexcept { return false; }
+  [[nodiscard]] Event type() const noexcept { return type_; }
+  [[nodiscard]] Place here() const noexcept { return place_; }
+  /// JSON has no lines worth naming: its places are JSON Pointers, in the diagnostics.
+  [[nodiscard]] static Location location(Place) noexcept { return {}; }
+
+  [[nodiscard]] std::string_view text() const {
+    if (key_) return *key_;
+    if (node_->is_string()) return node_->get_ref<const std::string&>();
+    printed_ = node_->dump();
+    return printed_;
+  }
+  /// A string, or null as "": no other JSON scalar is text.
+  [[nodiscard]] std::optional<std::string_view> string() const {
+    if (key_) return std::string_view(*key_);
+    if (node_->is_string()) return std::string_view(node_->get_ref<const std::string&>());
+    if (node_->is_null()) return std::string_view{};
+    return std::nullopt;
+  }
+  [[nodiscard]] Value value() const { return key_ ? Value(*key_) : *node_; }
+  [[nodiscard]] bool reference() const noexcept { return reference_; }
+
+  void skip() {
+    if (type_ == Event::mapping) {
+      leave(Event::mapping_end);
+    } else if (type_ == Event::sequence) {
+      leave(Event::sequence_end);
+    }
+  }
+
+  [[nodiscard]] static const char* shape(Event e) noexcept {
+    switch (e) {
+      case Event::mapping: return "an object";
+      case Event::sequence: return "an array";
+      case Event::scalar: return "a string";
+      default: return "nothing";
+    }
+  }
+  /// The current node, for messages: "an array", "the number 3", "the string \"fast\"".
+  [[nodiscard]] std::string found() const {
+    if (type_ != Event::scalar) return shape(type_);
+    if (reference_) return "a parameter reference";
+    if (key_ || node_->is_string()) return "the string " + Value(detail::clip(text(), 40)).dump();
+    if (node_->is_number()) return "the number " + node_->dump();
+    if (node_->is_binary()) return "binary data";
+    return node_->dump();  // true, false, null
+  }
+
+  [[nodiscard]] Diagnostic diagnostic(std::string code, std::string message, Place where) const {
+    return {Severity::error, std::move(code), std::move(message), {}, source_, {}, pointer(where)};
+  }
+  [[nodiscard]] std::vector<Diagnostic>& diagnostics() noexcept { return out_; }
+  static void end() noexcept {}
+
+private:
+  static constexpr Place no_parent = ~Place{0};
+
+  /// One member (`key`) or item (`index`) of the node at `parent`.
+  struct Step {
+    Place parent;
+    std::uint32_t index;
+    const std::string* key;
+  };
+  struct Frame {
+    Value::const_iterator it, end;
+    Place place;
+    std::uint32_t index = 0;
+    bool object = false;
+    bool at_value = false;
+  };
+
+  Place step(Place parent, std::uint32_t index, const std::string* key) {
+    trail_.push_back({parent, index, key});
+    return static_cast<Place>(trail_.size() - 1);
+  }
+
+  void enter(const Value& v, Place place) {
+    place_ = place;
+    key_ = nullptr;
+    node_ = &v;
+    reference_ = false;
+    if (v.is_object()) {
+      // {"$param": NAME} is the JSON form of YAML's `!param NAME`.
+      if (v.size() == 1) {
+        const auto it = v.find("$param");
+        if (it != v.end() && it->is_string()) {
+          type_ = Event::scalar;
+          node_ = &*it;
+          reference_ = true;
+          return;
+        }
+      }
+      type_ = Event::mapping;
+      stack_.push_back({v.cbegin(), v.cend(), place, 0, true, false});
+    } else if (v.is_array()) {
+      type_ = Event::sequence;
+      stack_.push_back({v.cbegin(), v.cend(), place, 0, false, false});
+    } else {
+      type_ = Event::scalar;
+    }
+  }
+
+  bool leave(Event end) {
+    place_ = stack_.back().place;
+    stack_.pop_back();
+    type_ = end;
+    key_ = nullptr;
+    reference_ = false;
+    return true;
+  }
+
+  /// RFC 6901: "/root/states/3/name", with '~' and '/' in keys escaped as ~0 and ~1.
+  [[nodiscard]] std::string pointer(Place p) const {
+    std::vector<const Step*> steps;
+    for (; p != no_parent && trail_[p].parent != no_parent; p = trail_[p].parent) steps.push_back(&trail_[p]);
+    std::string out;
+    for (auto it = steps.rbegin(); it != steps.rend(); ++it) {
+      out += '/';
+      if (!(*it)->key) {
+        out += std::to_string((*it)->index);
+        continue;
+      }
+      for (const char c : *(*it)->key) {
+        if (c == '~') {
+          out += "~0";
+        } else if (c == '/') {
+          out += "~1";
+        } else {
+          out += c;
+        }
+      }
+    }
+    return out;
+  }
+
+  const std::string& source_;
+  std::vector<Diagnostic>& out_;
+  std::vector<Step> trail_;
+  std::vector<Frame> stack_;
+  Event type_ = Event::none;
+  Place place_ = 0;
+  Place key_place_ = 0;
+  const std::string* key_ = nullptr;
+  const Value* node_ = nullptr;
+  bool reference_ = false;
+  mutable std::string printed_;
+};
 
 std::uint64_t fnv1a64(std::string_view text) noexcept {
   std::uint64_t h = 14695981039346656037ull;
@@ -165,10 +317,10 @@ Value to_json(const Document& d) {
 }
 
 ParseResult document_from_json(const Value& json, std::string source) {
-  std::string text;
-  emit(text, json, 0);
-  text += '\n';
-  return parse_document(text, std::move(source));
+  ParseResult result;
+  JsonSource events(json, source, result.diagnostics);
+  detail::Reader<JsonSource>(events, source).read(result.document);
+  return result;
 }
 
 std::string document_hash(const Document& document) {

@@ -1,24 +1,18 @@
-// Reading behavior documents: libfyaml's event stream, read by recursive descent straight into the
-// model (no intermediate tree), which is what makes loading fast. Every deviation from the format is
-// a diagnostic at the event's line and column; reading goes on after an error where it can, so one
-// pass reports every mistake, and stops only on broken YAML.
-//
-// Format versions: `format_` holds the version the document declares. Version 1 is the only one so
-// far; when the format changes, the handlers below branch on `format_` so that older files still read.
+// Reading behavior documents from YAML: libfyaml's event stream (yaml_events.hpp, shared with the
+// test files' reader), fed to the reader shared with the JSON form (reader.hpp), which reads it
+// straight into the model (no intermediate tree): that is what makes loading fast. This file says
+// what is YAML's own: the document in the stream, the events in the reader's terms and the one tag
+// of the format.
 
 #include <libfyaml.h>
 
-#include <algorithm>
-#include <array>
 #include <cerrno>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <iterator>
-#include <memory>
 
+#include "reader.hpp"
 #include "scalar.hpp"
-#include "tandem/model/yaml.hpp"
 #include "text.hpp"
 #include "yaml_events.hpp"
 
@@ -26,723 +20,144 @@ namespace tandem::model {
 
 namespace {
 
-using detail::clip;
-using detail::resolve_plain;
+using detail::Event;
 using detail::YamlEvents;
 
-constexpr int max_depth = 64;
-
-/// What a value is, for messages: up to four pieces joined only when a message needs them, so that
-/// reading a correct document builds no message text at all.
-struct What {
-  What(const char* a) noexcept : parts{a, {}, {}, {}} {}         // NOLINT(google-explicit-constructor)
-  What(std::string_view a) noexcept : parts{a, {}, {}, {}} {}    // NOLINT(google-explicit-constructor)
-  What(const std::string& a) noexcept : parts{a, {}, {}, {}} {}  // NOLINT(google-explicit-constructor)
-  What(std::string_view a, std::string_view b, std::string_view c = {}, std::string_view d = {}) noexcept
-      : parts{a, b, c, d} {}
-  [[nodiscard]] std::string str() const {
-    std::string out;
-    for (auto p : parts) out += p;
-    return out;
-  }
-  std::array<std::string_view, 4> parts;
-};
-
-/// The keys a state may have, and which kinds of state each applies to.
-enum KeyFor : unsigned {
-  for_leaf = 1,
-  for_behavior = 2,
-  for_machine = 4,  // state machine and priority containers
-  for_concurrency = 8,
-  for_root = 16,
-  for_child = for_leaf | for_behavior | for_machine | for_concurrency,
-  for_container = for_machine | for_concurrency,
-};
-
-struct StateKey {
-  std::string_view name;
-  unsigned applies;
-};
-
-constexpr std::array state_keys{
-    StateKey{"name", for_child},
-    StateKey{"implementation", for_leaf},
-    StateKey{"container", for_container | for_root},
-    StateKey{"behavior", for_behavior},
-    StateKey{"parameters", for_leaf | for_behavior},
-    StateKey{"outcomes", for_container},
-    StateKey{"input_keys", for_container},
-    StateKey{"output_keys", for_container},
-    StateKey{"userdata", for_container},
-    StateKey{"initial", for_machine | for_root},
-    StateKey{"states", for_container | for_root},
-    StateKey{"conditions", for_concurrency | for_root},
-    StateKey{"transitions", for_child},
-    StateKey{"autonomy", for_child},
-    StateKey{"remapping", for_child},
-    StateKey{"rate", for_leaf},
-    StateKey{"position", for_child},
-    StateKey{"layout", for_container | for_root},
-};
-
-class Reader {
+/// YAML text as the reader's events (see reader.hpp for what a source provides).
+class YamlSource {
 public:
-  Reader(std::string_view text, std::string file, std::vector<Diagnostic>& out)
-      : file_(std::move(file)), out_(out), events_(text, file_, "behavior documents", out) {}
+  using Place = Location;
+  static constexpr bool unique_keys = false;
+  static constexpr std::string_view reference_syntax = "!param NAME";
+  static constexpr std::string_view document_shape = "a mapping starting with 'format: 1'";
+  static constexpr std::string_view format_hint = "'format: 1' as its first line";
 
-  void read(Document& doc) {
-    doc.file = file_;
-    if (!events_.open()) return;
+  YamlSource(std::string_view text, const std::string& file, std::vector<Diagnostic>& out)
+      : file_(file), out_(out), events_(text, file, "behavior documents", out) {}
+
+  /// Opens the stream and moves to the document's first event; false when there is none to read.
+  bool begin() {
+    if (!events_.open()) return false;
     // STREAM_START, then a document, or STREAM_END for empty text.
-    if (!next()) return;
-    if (!next()) return;
-    if (type() == FYET_STREAM_END) {
-      error("missing-field", "the file is empty: a behavior document starts with 'format: 1'", {1, 1});
-      return;
+    if (!next()) return false;
+    if (!next()) return false;
+    if (events_.type() == FYET_STREAM_END) {
+      events_.error("missing-field", "the file is empty: a behavior document starts with 'format: 1'", {1, 1});
+      return false;
     }
-    if (type() != FYET_DOCUMENT_START) return;  // cannot happen after a good STREAM_START
-    if (!next()) return;
-    doc.where = here();
-    document(doc);
-    if (events_.fatal()) return finish();
-    if (!next()) return finish();  // DOCUMENT_END
-    if (!next()) return finish();
-    if (type() == FYET_DOCUMENT_START) {
-      error("yaml-unsupported", "the file holds more than one YAML document: put each behavior in its own file",
-            here());
-    }
-    finish();
+    if (events_.type() != FYET_DOCUMENT_START) return false;  // cannot happen after a good STREAM_START
+    return next();
   }
 
-private:
-  // ---- events ----
+  void end() {
+    if (!next()) return;  // DOCUMENT_END
+    if (!next()) return;
+    if (events_.type() == FYET_DOCUMENT_START) {
+      events_.error("yaml-unsupported", "the file holds more than one YAML document: put each behavior in its own file",
+                    here());
+    }
+  }
 
-  /// Moves to the next event. False on broken YAML or past the end of the stream.
+  /// Moves to the next event. False (and fatal) on broken YAML or past the end of the stream.
   bool next() {
-    if (!events_.next()) return false;
+    if (!events_.next()) {
+      type_ = Event::none;
+      return false;
+    }
+    switch (events_.type()) {
+      case FYET_SCALAR: type_ = Event::scalar; break;
+      case FYET_MAPPING_START: type_ = Event::mapping; break;
+      case FYET_MAPPING_END: type_ = Event::mapping_end; break;
+      case FYET_SEQUENCE_START: type_ = Event::sequence; break;
+      case FYET_SEQUENCE_END: type_ = Event::sequence_end; break;
+      case FYET_ALIAS: type_ = Event::other; break;  // reported by YamlEvents
+      default: type_ = Event::none; break;
+    }
     check_tag();
     return true;
   }
 
+  [[nodiscard]] bool fatal() const noexcept { return events_.fatal(); }
+  [[nodiscard]] Event type() const noexcept { return type_; }
+  [[nodiscard]] Location here() const noexcept { return events_.here(); }
+  [[nodiscard]] static Location location(Location where) noexcept { return where; }
+
+  /// The current scalar's text (valid until the next event).
+  [[nodiscard]] std::string_view text() const noexcept { return events_.text(); }
+  /// Every scalar is text; a plain null (~, null, nothing) is "".
+  [[nodiscard]] std::optional<std::string_view> string() const noexcept {
+    const std::string_view t = text();
+    if (events_.plain() && detail::is_plain_null(t)) return std::string_view{};
+    return t;
+  }
+  /// YAML 1.2 core schema: a plain scalar is null, bool, number or text; a quoted one is text.
+  [[nodiscard]] Value value() const {
+    return events_.plain() ? detail::resolve_plain(text()) : Value(std::string(text()));
+  }
+  [[nodiscard]] bool reference() const noexcept { return param_tag_; }
+
+  /// Skips the node the current event starts; leaves the current event at its last event.
+  void skip() {
+    if (type_ != Event::mapping && type_ != Event::sequence) return;
+    int depth = 1;
+    while (depth > 0 && next()) {
+      if (type_ == Event::mapping || type_ == Event::sequence) ++depth;
+      if (type_ == Event::mapping_end || type_ == Event::sequence_end) --depth;
+    }
+  }
+
+  [[nodiscard]] static const char* shape(Event e) noexcept {
+    switch (e) {
+      case Event::mapping: return "a mapping";
+      case Event::sequence: return "a list";
+      case Event::scalar: return "a scalar";
+      case Event::other: return "an alias";
+      default: return "nothing";
+    }
+  }
+  /// The current node, for messages: "a list", "'fast'".
+  [[nodiscard]] std::string found() const {
+    if (type_ != Event::scalar) return shape(type_);
+    if (events_.plain() && text().empty()) return "an empty value";
+    return "'" + detail::clip(text(), 40) + "'";
+  }
+
+  [[nodiscard]] Diagnostic diagnostic(std::string code, std::string message, Location where) const {
+    return {Severity::error, std::move(code), std::move(message), {}, file_, where};
+  }
+  [[nodiscard]] std::vector<Diagnostic>& diagnostics() noexcept { return out_; }
+
+private:
   /// The only tag of the format is `!param`, on parameter values (anchors and aliases: YamlEvents).
   void check_tag() {
     param_tag_ = false;
     fy_token* tag = events_.tag();
     if (!tag) return;
     const std::string written = YamlEvents::tag_text(tag);
-    if (type() == FYET_SCALAR && written == "!param") {
+    if (type_ == Event::scalar && written == "!param") {
       param_tag_ = true;
     } else {
-      error("yaml-unsupported",
-            "the tag '" + written + "' is not supported: the only tag of the format is !param, on parameter values",
-            events_.token_location(tag));
+      events_.error(
+          "yaml-unsupported",
+          "the tag '" + written + "' is not supported: the only tag of the format is !param, on parameter values",
+          events_.token_location(tag));
     }
   }
 
-  [[nodiscard]] fy_event_type type() const noexcept { return events_.type(); }
-  [[nodiscard]] Location here() const noexcept { return events_.here(); }
-  [[nodiscard]] std::string_view text() const noexcept { return events_.text(); }
-  [[nodiscard]] bool plain() const noexcept { return events_.plain(); }
-
-  /// Skips the node the current event starts; leaves the current event at its last event.
-  void skip() {
-    if (type() != FYET_MAPPING_START && type() != FYET_SEQUENCE_START) return;
-    int depth = 1;
-    while (depth > 0 && next()) {
-      if (type() == FYET_MAPPING_START || type() == FYET_SEQUENCE_START) ++depth;
-      if (type() == FYET_MAPPING_END || type() == FYET_SEQUENCE_END) --depth;
-    }
-  }
-
-  void error(std::string code, std::string message, Location where) {
-    events_.error(std::move(code), std::move(message), where);
-  }
-
-  void finish() {
-    if (future_) {
-      // A newer format may have any key: the only useful thing to say is which version it is.
-      Diagnostic d = *future_;
-      out_.erase(out_.begin() + static_cast<std::ptrdiff_t>(first_diagnostic_), out_.end());
-      out_.push_back(std::move(d));
-    }
-  }
-
-  // ---- shapes ----
-
-  [[nodiscard]] static const char* shape(fy_event_type t) noexcept {
-    switch (t) {
-      case FYET_MAPPING_START: return "a mapping";
-      case FYET_SEQUENCE_START: return "a list";
-      case FYET_SCALAR: return "a scalar";
-      case FYET_ALIAS: return "an alias";
-      default: return "nothing";
-    }
-  }
-
-  /// True when the current event starts a node of type `want`; else reports and skips the node.
-  bool expect(fy_event_type want, const What& what) {
-    if (type() == want) return true;
-    error("wrong-type", what.str() + " must be " + shape(want) + ", not " + shape(type()) + described(), here());
-    skip();
-    return false;
-  }
-
-  [[nodiscard]] std::string described() const {
-    if (type() != FYET_SCALAR) return "";
-    return " ('" + clip(text(), 40) + "')";
-  }
-
-  /// Reads a mapping: `on_key(key, where)` is called with the current event at the value's first
-  /// event and must consume the value. Reports non-scalar and duplicate keys.
-  template <typename F>
-  void mapping(const What& what, F&& on_key) {
-    if (!expect(FYET_MAPPING_START, what)) return;
-    // The keys seen so far, in a list reused by every mapping at this depth.
-    if (seen_.size() <= depth_) seen_.resize(depth_ + 1);
-    ++depth_;
-    struct Leave {
-      std::size_t& depth;
-      ~Leave() { --depth; }
-    } leave{depth_};
-    std::vector<std::string>& seen = seen_[depth_ - 1];
-    seen.clear();
-    while (next()) {
-      if (type() == FYET_MAPPING_END) return;
-      if (type() != FYET_SCALAR) {
-        error("wrong-type", "the keys of " + what.str() + " must be names, not " + shape(type()), here());
-        skip();
-        if (!next()) return;
-        skip();
-        continue;
-      }
-      std::string key(text());
-      const Location where = here();
-      if (param_tag_) error("yaml-unsupported", "!param applies to parameter values, not to keys", where);
-      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
-        error("duplicate-key", "'" + key + "' appears twice in " + what.str() + ": keep one", where);
-        if (!next()) return;
-        skip();
-        continue;
-      }
-      seen.push_back(key);
-      if (!next()) return;
-      on_key(key, where);
-    }
-  }
-
-  template <typename F>
-  void sequence(const What& what, F&& on_item) {
-    if (!expect(FYET_SEQUENCE_START, what)) return;
-    while (next()) {
-      if (type() == FYET_SEQUENCE_END) return;
-      on_item();
-    }
-  }
-
-  void unknown_key(const std::string& key, Location where, std::string_view in,
-                   std::initializer_list<std::string_view> known) {
-    error("unknown-key", detail::unknown_key_message(key, in, known), where);
-    skip();
-  }
-
-  /// A scalar as text. Plain null (~, null, nothing) reads as "".
-  std::optional<std::string> string(const What& what) {
-    if (!expect(FYET_SCALAR, what)) return std::nullopt;
-    no_param_tag(what);
-    if (plain() && resolve_plain(text()).is_null()) return std::string{};
-    return std::string(text());
-  }
-
-  void no_param_tag(const What& what) {
-    if (param_tag_) {
-      error("yaml-unsupported", "!param applies to parameter values of states, not to " + what.str(), here());
-    }
-  }
-
-  std::optional<double> number(const What& what) {
-    if (!expect(FYET_SCALAR, what)) return std::nullopt;
-    no_param_tag(what);
-    if (plain()) {
-      const Value v = resolve_plain(text());
-      if (v.is_number()) return v.get<double>();
-    }
-    error("wrong-type", what.str() + " must be a number, not '" + clip(text(), 40) + "'", here());
-    return std::nullopt;
-  }
-
-  /// A list of names.
-  std::vector<Name> names(std::string_view what) {
-    std::vector<Name> out;
-    sequence(what, [&] {
-      const Location where = here();
-      if (auto s = string({what, " items"})) out.push_back({std::move(*s), where});
-    });
-    return out;
-  }
-
-  std::vector<std::string> strings(std::string_view what) {
-    std::vector<std::string> out;
-    sequence(what, [&] {
-      if (auto s = string({what, " items"})) out.push_back(std::move(*s));
-    });
-    return out;
-  }
-
-  /// Any YAML value, as the JSON value it denotes.
-  Value value(const What& what, int depth = 0) {
-    if (depth > max_depth) {
-      error("wrong-type", what.str() + " is nested too deeply (more than 64 levels)", here());
-      skip();
-      return nullptr;
-    }
-    switch (type()) {
-      case FYET_SCALAR: no_param_tag(what); return plain() ? resolve_plain(text()) : Value(std::string(text()));
-      case FYET_SEQUENCE_START: {
-        Value out = Value::array();
-        sequence(what, [&] { out.push_back(value(what, depth + 1)); });
-        return out;
-      }
-      case FYET_MAPPING_START: {
-        Value out = Value::object();
-        mapping(what, [&](const std::string& key, Location) { out[key] = value(what, depth + 1); });
-        return out;
-      }
-      default: return nullptr;  // an alias, already reported
-    }
-  }
-
-  std::optional<Position> position(const What& what) {
-    if (!expect(FYET_SEQUENCE_START, what)) return std::nullopt;
-    const Location where = here();
-    std::vector<double> xy;
-    bool ok = true;
-    while (next()) {
-      if (type() == FYET_SEQUENCE_END) break;
-      if (auto d = number({what.parts[0], what.parts[1], what.parts[2], " coordinates"})) {
-        xy.push_back(*d);
-      } else {
-        ok = false;
-      }
-    }
-    if (!ok) return std::nullopt;
-    if (xy.size() != 2) {
-      error("wrong-type", what.str() + " must be two numbers [x, y], not " + std::to_string(xy.size()), where);
-      return std::nullopt;
-    }
-    return Position{xy[0], xy[1]};
-  }
-
-  // ---- the document ----
-
-  void document(Document& doc) {
-    if (type() != FYET_MAPPING_START) {
-      error("wrong-type",
-            std::string("a behavior document must be a mapping starting with 'format: 1', not ") + shape(type()) +
-                described(),
-            here());
-      skip();
-      return;
-    }
-    first_diagnostic_ = out_.size();
-    bool has_format = false, has_root = false;
-    mapping("the document", [&](const std::string& key, Location where) {
-      if (key == "format") {
-        has_format = true;
-        read_format(doc);
-      } else if (key == "name") {
-        if (auto s = string("name")) doc.name = std::move(*s);
-      } else if (key == "description") {
-        if (auto s = string("description")) doc.description = std::move(*s);
-      } else if (key == "author") {
-        if (auto s = string("author")) doc.author = std::move(*s);
-      } else if (key == "date") {
-        if (auto s = string("date")) doc.date = std::move(*s);
-      } else if (key == "tags") {
-        doc.tags = strings("tags");
-      } else if (key == "parameters") {
-        sequence("parameters", [&] { doc.parameters.push_back(parameter()); });
-      } else if (key == "interface") {
-        interface(doc.interface);
-      } else if (key == "userdata") {
-        doc.userdata = userdata("userdata");
-      } else if (key == "root") {
-        has_root = true;
-        doc.root.where = here();
-        State holder;
-        state(holder, for_root, 0);
-        doc.root = std::move(holder.container);
-      } else {
-        unknown_key(
-            key, where, "a behavior document",
-            {"format", "name", "description", "author", "date", "tags", "parameters", "interface", "userdata", "root"});
-      }
-    });
-    if (events_.fatal()) return;
-    if (!has_format) {
-      error("format-missing",
-            "the document does not say its format version: add 'format: " + std::to_string(current_format) +
-                "' as its first line",
-            doc.where);
-    }
-    if (!has_root) error("missing-field", "the document has no 'root' container: add one", doc.where);
-  }
-
-  void read_format(Document& doc) {
-    const Location where = here();
-    if (type() == FYET_SCALAR && plain()) {
-      const Value v = resolve_plain(text());
-      if (v.is_number_integer() && v.get<std::int64_t>() >= 1) {
-        const auto version = v.get<std::int64_t>();
-        if (version > current_format) {
-          future_ = Diagnostic{Severity::error,
-                               "format-unsupported",
-                               "the document is written in format " + std::to_string(version) +
-                                   ", but this Tandem reads formats up to " + std::to_string(current_format) +
-                                   ": update Tandem to read it",
-                               {},
-                               file_,
-                               where};
-        } else {
-          doc.format = static_cast<int>(version);
-          format_ = doc.format;
-        }
-        return;
-      }
-    }
-    error("format-unsupported",
-          "the format version must be a positive whole number such as " + std::to_string(current_format) + described(),
-          where);
-    skip();
-  }
-
-  BehaviorParameter parameter() {
-    BehaviorParameter p;
-    p.where = here();
-    bool has_type = false;
-    mapping("a behavior parameter", [&](const std::string& key, Location where) {
-      if (key == "name") {
-        if (auto s = string("the parameter name")) p.name = std::move(*s);
-      } else if (key == "type") {
-        has_type = true;
-        if (auto s = string("the parameter type")) {
-          if (auto t = parse_parameter_type(*s)) {
-            p.type = *t;
-          } else {
-            error("bad-value",
-                  "the parameter type '" + *s + "' does not exist: use enum, number, integer, bool, text or yaml",
-                  here());
-          }
-        }
-      } else if (key == "label") {
-        if (auto s = string("the parameter label")) p.label = std::move(*s);
-      } else if (key == "hint") {
-        if (auto s = string("the parameter hint")) p.hint = std::move(*s);
-      } else if (key == "default") {
-        p.default_value = value("the parameter default");
-      } else if (key == "min") {
-        p.min = number("min");
-      } else if (key == "max") {
-        p.max = number("max");
-      } else if (key == "options") {
-        p.options = strings("options");
-      } else {
-        unknown_key(key, where, "a behavior parameter",
-                    {"name", "type", "label", "hint", "default", "min", "max", "options"});
-      }
-    });
-    if (!has_type && !events_.fatal()) {
-      error("missing-field",
-            "the behavior parameter '" + p.name +
-                "' has no type: add 'type:' (enum, number, integer, bool, text or yaml)",
-            p.where);
-    }
-    return p;
-  }
-
-  void interface(Interface& itf) {
-    mapping("the interface", [&](const std::string& key, Location where) {
-      if (key == "outcomes") {
-        itf.outcomes = names("outcomes");
-      } else if (key == "input_keys") {
-        itf.input_keys = names("input_keys");
-      } else if (key == "output_keys") {
-        itf.output_keys = names("output_keys");
-      } else {
-        unknown_key(key, where, "the interface", {"outcomes", "input_keys", "output_keys"});
-      }
-    });
-  }
-
-  std::vector<UserdataEntry> userdata(std::string_view what) {
-    std::vector<UserdataEntry> out;
-    mapping(what, [&](const std::string& key, Location where) {
-      out.push_back({key, value({"the default of '", key, "'"}), where});
-    });
-    return out;
-  }
-
-  template <typename Item, typename Make>
-  std::vector<Item> string_map(std::string_view what, Make make) {
-    std::vector<Item> out;
-    mapping(what, [&](const std::string& key, Location where) {
-      if (auto s = string({what, " of '", key, "'"})) out.push_back(make(key, std::move(*s), where));
-    });
-    return out;
-  }
-
-  std::vector<ParameterValue> parameter_values() {
-    std::vector<ParameterValue> out;
-    mapping("parameters", [&](const std::string& key, Location where) {
-      ParameterValue pv;
-      pv.name = key;
-      pv.where = where;
-      if (param_tag_) {
-        pv.reference = std::string(text());
-        if (pv.reference.empty()) {
-          error("bad-value", "!param needs the name of a behavior parameter: !param NAME", here());
-        }
-      } else {
-        pv.literal = value({"the value of parameter '", key, "'"});
-      }
-      out.push_back(std::move(pv));
-    });
-    return out;
-  }
-
-  std::vector<AutonomyGuard> autonomy() {
-    std::vector<AutonomyGuard> out;
-    mapping("autonomy", [&](const std::string& key, Location where) {
-      if (auto s = string({"the autonomy level of '", key, "'"})) {
-        if (auto level = parse_autonomy(*s)) {
-          out.push_back({key, *level, where});
-        } else {
-          error("bad-value",
-                "the autonomy level '" + *s + "' of outcome '" + key + "' does not exist: use off, low, high or full",
-                here());
-        }
-      }
-    });
-    return out;
-  }
-
-  std::vector<ConcurrencyCondition> conditions() {
-    std::vector<ConcurrencyCondition> out;
-    sequence("conditions", [&] {
-      ConcurrencyCondition c;
-      c.where = here();
-      bool has_outcome = false, has_when = false;
-      mapping("a concurrency condition", [&](const std::string& key, Location where) {
-        if (key == "outcome") {
-          has_outcome = true;
-          if (auto s = string("the condition's outcome")) c.outcome = std::move(*s);
-        } else if (key == "when") {
-          has_when = true;
-          c.when = string_map<Transition>("when", [](const std::string& child, std::string outcome, Location w) {
-            return Transition{child, std::move(outcome), w};
-          });
-        } else {
-          unknown_key(key, where, "a concurrency condition", {"outcome", "when"});
-        }
-      });
-      if (!events_.fatal() && (!has_outcome || !has_when)) {
-        error("missing-field",
-              std::string("a concurrency condition needs 'outcome:' (the container's outcome) and 'when:' (child: "
-                          "outcome, ...); this one has no ") +
-                  (has_outcome ? "'when'" : "'outcome'"),
-              c.where);
-      }
-      out.push_back(std::move(c));
-    });
-    return out;
-  }
-
-  void layout(ContainerLayout& l) {
-    mapping("layout", [&](const std::string& key, Location where) {
-      if (key == "outcomes") {
-        mapping("layout outcomes", [&](const std::string& outcome, Location) {
-          if (auto p = position({"the position of outcome '", outcome, "'"})) l.outcomes.emplace_back(outcome, *p);
-        });
-      } else if (key == "notes") {
-        sequence("notes", [&] {
-          Note n;
-          n.where = here();
-          mapping("a note", [&](const std::string& k, Location w) {
-            if (k == "text") {
-              if (auto s = string("the note text")) n.text = std::move(*s);
-            } else if (k == "position") {
-              if (auto p = position("the note position")) n.position = *p;
-            } else if (k == "size") {
-              n.size = position("the note size");
-            } else {
-              unknown_key(k, w, "a note", {"text", "position", "size"});
-            }
-          });
-          l.notes.push_back(std::move(n));
-        });
-      } else {
-        unknown_key(key, where, "layout", {"outcomes", "notes"});
-      }
-    });
-  }
-
-  /// A state (or, with `for_root`, the root container). Reads every key, then checks which keys
-  /// fit the kind of state the keys say it is.
-  void state(State& s, unsigned place, int depth) {
-    s.where = here();
-    s.container.where = s.where;
-    if (depth > max_depth) {
-      error("wrong-type", "containers are nested too deeply (more than 64 levels)", here());
-      skip();
-      return;
-    }
-    const bool root = place == for_root;
-    std::array<std::pair<std::string_view, Location>, state_keys.size()> present_keys{};
-    std::size_t present_count = 0;
-    int kinds = 0;
-    bool has_container = false;
-    mapping(root ? "the root container" : "a state", [&](const std::string& key, Location where) {
-      const auto it =
-          std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
-      if (it == state_keys.end()) {
-        unknown_key(key, where, root ? "the root container" : "a state",
-                    {"name", "implementation", "container", "behavior", "parameters", "transitions", "autonomy",
-                     "remapping", "rate", "position", "outcomes", "input_keys", "output_keys", "userdata", "initial",
-                     "states", "conditions", "layout"});
-        return;
-      }
-      present_keys[present_count++] = {it->name, where};
-      Container& c = s.container;
-      if (key == "name") {
-        if (auto v = string("the state name")) s.name = std::move(*v);
-      } else if (key == "implementation") {
-        ++kinds;
-        s.kind = StateKind::implementation;
-        if (auto v = string("the implementation")) s.implementation = std::move(*v);
-      } else if (key == "behavior") {
-        ++kinds;
-        s.kind = StateKind::behavior;
-        if (auto v = string("the embedded behavior's name")) s.implementation = std::move(*v);
-      } else if (key == "container") {
-        ++kinds;
-        has_container = true;
-        s.kind = StateKind::container;
-        if (auto v = string("the container kind")) {
-          if (auto k = parse_container_kind(*v)) {
-            c.kind = *k;
-          } else {
-            error("bad-value",
-                  "the container kind '" + *v + "' does not exist: use state_machine, concurrency or priority", here());
-          }
-        }
-      } else if (key == "parameters") {
-        s.parameters = parameter_values();
-      } else if (key == "outcomes") {
-        c.outcomes = names("outcomes");
-      } else if (key == "input_keys") {
-        c.input_keys = names("input_keys");
-      } else if (key == "output_keys") {
-        c.output_keys = names("output_keys");
-      } else if (key == "userdata") {
-        c.userdata = userdata("userdata");
-      } else if (key == "initial") {
-        const Location w = here();
-        if (auto v = string("the initial state")) c.initial = {std::move(*v), w};
-      } else if (key == "states") {
-        sequence("states", [&] {
-          c.states.emplace_back();
-          state(c.states.back(), for_child, depth + 1);
-        });
-      } else if (key == "conditions") {
-        c.conditions = conditions();
-      } else if (key == "layout") {
-        layout(c.layout);
-      } else if (key == "transitions") {
-        s.transitions =
-            string_map<Transition>("transitions", [](const std::string& outcome, std::string target, Location w) {
-              return Transition{outcome, std::move(target), w};
-            });
-      } else if (key == "remapping") {
-        s.remapping = string_map<KeyRemap>("remapping", [](const std::string& own, std::string to, Location w) {
-          return KeyRemap{own, std::move(to), w};
-        });
-      } else if (key == "autonomy") {
-        s.autonomy = autonomy();
-      } else if (key == "rate") {
-        s.rate_hz = number("rate");
-      } else if (key == "position") {
-        s.position = position("position");
-      }
-    });
-    if (events_.fatal()) return;
-    if (root) {
-      s.kind = StateKind::container;
-      if (!has_container) {
-        error("missing-field",
-              "the root container does not say its kind: add 'container: state_machine' (or "
-              "concurrency, priority)",
-              s.where);
-      }
-    } else if (kinds != 1) {
-      error("state-kind",
-            (s.name.empty() ? std::string("a state") : "state '" + s.name + "'") +
-                (kinds == 0 ? " says neither 'implementation:', 'container:' nor 'behavior:': give it exactly one"
-                            : " has more than one of 'implementation:', 'container:' and 'behavior:': keep one"),
-            s.where);
-      return;
-    }
-    unsigned kind_bit = for_leaf;
-    switch (s.kind) {
-      case StateKind::implementation: kind_bit = for_leaf; break;
-      case StateKind::behavior: kind_bit = for_behavior; break;
-      case StateKind::container:
-        kind_bit = s.container.kind == ContainerKind::concurrency ? for_concurrency : for_machine;
-        break;
-    }
-    for (std::size_t i = 0; i < present_count; ++i) {
-      const auto& [key, where] = present_keys[i];
-      const auto it =
-          std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
-      const bool allowed = (it->applies & kind_bit) != 0 && (!root || (it->applies & for_root) != 0);
-      if (allowed) continue;
-      if (root && (key == "outcomes" || key == "input_keys" || key == "output_keys" || key == "userdata")) {
-        error("key-not-allowed",
-              "the root container's " + std::string(key) +
-                  " are the behavior's: write them under 'interface:' (outcomes and keys) or the top-level "
-                  "'userdata:'",
-              where);
-      } else {
-        error("key-not-allowed", "'" + std::string(key) + "' does not apply to " + what_kind(s, root), where);
-      }
-    }
-  }
-
-  static std::string what_kind(const State& s, bool root) {
-    if (root) return "the root " + std::string(to_string(s.container.kind)) + " container";
-    switch (s.kind) {
-      case StateKind::implementation: return "a state of an implementation";
-      case StateKind::behavior: return "an embedded behavior";
-      case StateKind::container: return "a " + std::string(to_string(s.container.kind)) + " container";
-    }
-    return "a state";
-  }
-
-  std::string file_;
+  const std::string& file_;
   std::vector<Diagnostic>& out_;
   YamlEvents events_;
+  Event type_ = Event::none;
   bool param_tag_ = false;
-  std::deque<std::vector<std::string>> seen_;  // a deque: growing it keeps the outer lists in place
-  std::size_t depth_ = 0;
-  int format_ = current_format;
-  std::size_t first_diagnostic_ = 0;
-  std::optional<Diagnostic> future_;
 };
 
 }  // namespace
 
 ParseResult parse_document(std::string_view text, std::string file) {
   ParseResult result;
-  Reader reader(text, std::move(file), result.diagnostics);
-  reader.read(result.document);
+  result.document.file = file;
+  YamlSource source(text, file, result.diagnostics);
+  if (source.begin()) detail::Reader<YamlSource>(source, file).read(result.document);
   return result;
 }
 

@@ -101,8 +101,12 @@ Value parse_radix(std::string_view digits, int base, std::string_view original) 
 
 }  // namespace
 
+bool is_plain_null(std::string_view s) noexcept {
+  return s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL";
+}
+
 Value resolve_plain(std::string_view s) {
-  if (s.empty() || s == "~" || s == "null" || s == "Null" || s == "NULL") return Value(nullptr);
+  if (is_plain_null(s)) return Value(nullptr);
   const char c = s.front();
   if (c == 't' || c == 'T' || c == 'f' || c == 'F') {
     if (s == "true" || s == "True" || s == "TRUE") return Value(true);

@@ -9,6 +9,8 @@
 
 namespace tandem::model::detail {
 
+/// Whether a plain (unquoted) scalar is null: empty, ~, null, Null or NULL.
+[[nodiscard]] bool is_plain_null(std::string_view text) noexcept;
 /// The value of a plain (unquoted) scalar: null, bool, integer, float or text.
 [[nodiscard]] Value resolve_plain(std::string_view text);
 

@@ -20,11 +20,15 @@ struct Diagnostic {
   std::string path;     ///< the state path it concerns ("/a/b"), or "" for the behavior as a whole
   std::string file;     ///< "" when the document was not read from a file
   Location where{};
+  /// For a document read from its JSON form: the JSON Pointer (RFC 6901) of the value concerned,
+  /// "/root/states/3/rate"; "" for the document as a whole and for documents read from YAML.
+  std::string pointer{};
 
   bool operator==(const Diagnostic&) const = default;
 };
 
-/// "file:line:column: severity: message [code]" (the parts that are known), as compilers print.
+/// "file:line:column: severity: message [code]" (the parts that are known), as compilers print;
+/// "source#/json/pointer: severity: message [code]" for a document read from JSON.
 [[nodiscard]] std::string format(const Diagnostic& diagnostic);
 /// The diagnostics as a JSON array of objects with the fields of Diagnostic.
 [[nodiscard]] Value to_json(std::span<const Diagnostic> diagnostics);

@@ -5,7 +5,10 @@
 //
 // Every element remembers where it was read from (line and column) for diagnostics. Locations are
 // not part of the model's value: two documents that differ only in where their elements were
-// written compare equal, which is what round-trip tests need.
+// written compare equal, which is what round-trip tests need. Nor is the order of a mapping's
+// entries (userdata, parameter values, transitions, autonomy, remapping, a condition's children,
+// the layout of outcomes): the writer keeps it, for small diffs, but the JSON form sorts its
+// objects and the document's hash does not see it.
 
 #include <cstdint>
 #include <optional>
@@ -150,7 +153,7 @@ struct ContainerLayout {
   std::vector<Note> notes;
 
   [[nodiscard]] bool empty() const noexcept { return outcomes.empty() && notes.empty(); }
-  bool operator==(const ContainerLayout&) const = default;
+  bool operator==(const ContainerLayout&) const;
 };
 
 /// A concurrency outcome condition: the container takes `outcome` once every (child, outcome of
@@ -160,7 +163,7 @@ struct ConcurrencyCondition {
   std::vector<Transition> when;  ///< Transition::outcome: the child's name; Transition::target: its outcome
   Location where{};
 
-  bool operator==(const ConcurrencyCondition&) const = default;
+  bool operator==(const ConcurrencyCondition&) const;
 };
 
 enum class ContainerKind : std::uint8_t { state_machine, concurrency, priority };
@@ -207,7 +210,7 @@ struct State {
   std::optional<Position> position;
   Location where{};
 
-  bool operator==(const State&) const = default;
+  bool operator==(const State&) const;
   [[nodiscard]] const ParameterValue* parameter(std::string_view parameter_name) const noexcept;
   [[nodiscard]] const Transition* transition(std::string_view outcome) const noexcept;
 };
