@@ -1,13 +1,19 @@
 // Runtime switch of a 1000-state behavior (DESIGN.md section 6, target <= 5 ms): from the arrival
-// of a JSON Patch against the running version to B' running, the locked state carried over. It is
-// the work the onboard does: apply the patch, read the document, check it, build it (these four on
-// the worker thread while B keeps ticking), then check the switch conditions and move the running
-// state over at a tick boundary. Reported separately: the part that happens on the tick thread.
+// of the Switch message's bytes (MessagePack, a JSON Patch against the running version) to B'
+// ticking, the locked state carried over. It is the onboard's work, step by step as
+// onboard::Onboard does it: decode the message, apply the patch to the running version's JSON,
+// read the document, hash it (the version id), check it and build it (on the worker thread while B
+// keeps ticking), then the switch conditions and the move of the running state at a tick boundary,
+// the end of B, and B' ticking. Each step's CPU time is a counter (µs per switch); tick_thread_us
+// is the part on the tick thread.
 //   build/bin/tandem-bench --benchmark_filter=Switch --benchmark_repetitions=5
 
 #include <benchmark/benchmark.h>
 
+#include <ctime>
+
 #include "tandem/core/switch.hpp"
+#include "tandem/link/codec.hpp"
 #include "tandem/model/build.hpp"
 #include "tandem/model/check.hpp"
 #include "tandem/model/generate.hpp"
@@ -18,10 +24,41 @@ using namespace tandem::model;
 
 namespace {
 
+/// CPU time of this thread, in ns: the machine is shared, wall time says little.
+double thread_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e9 + static_cast<double>(t.tv_nsec);
+}
+
+/// Adds the time since the last call to one of the steps.
+class Steps {
+ public:
+  static constexpr std::size_t count = 8;
+  static constexpr std::array<const char*, count> names{"decode_us", "patch_us", "read_us",   "hash_us",
+                                                        "check_us",  "build_us", "switch_us", "end_of_b_us"};
+  void start() { last_ = thread_ns(); }
+  void done(std::size_t step) {
+    const double now = thread_ns();
+    total_[step] += now - last_;
+    last_ = now;
+  }
+  void report(benchmark::State& state) const {
+    const auto n = static_cast<double>(state.iterations());
+    for (std::size_t i = 0; i < count; ++i) state.counters[names[i]] = total_[i] / 1000.0 / n;
+    state.counters["tick_thread_us"] = (total_[6] + total_[7]) / 1000.0 / n;
+  }
+
+ private:
+  double last_ = 0;
+  std::array<double, count> total_{};
+};
+
 struct Running {
   StateRegistry registry;
-  Value json;
   std::unique_ptr<Behavior> behavior;
+  std::shared_ptr<const Value> json;  ///< the running version's JSON, as the onboard keeps it
+  std::uint32_t id = 0;
 };
 
 /// B running with its active state locked.
@@ -29,7 +66,8 @@ Running start(std::size_t states) {
   Running r;
   r.registry.add(generated_step_implementation());
   const Document doc = generate_document(states);
-  r.json = to_json(doc);
+  r.json = std::make_shared<const Value>(to_json(doc));
+  r.id = behavior_id_of(document_hash(doc));
   r.behavior = build_behavior(doc, r.registry);
   r.behavior->start(Time::zero());
   r.behavior->tick(Time::zero());
@@ -38,36 +76,57 @@ Running start(std::size_t states) {
   return r;
 }
 
-/// A small edit far from the active state: the description, as a supervisor's edit would be.
-Value patch_for(std::int64_t i) {
-  return Value::array({{{"op", "replace"}, {"path", "/description"}, {"value", "version " + std::to_string(i)}}});
+/// What the supervisor sends: a small edit far from the active state, as a JSON Patch.
+std::string message_for(const Running& r, std::int64_t i) {
+  const Value patch =
+      Value::array({{{"op", "replace"}, {"path", "/description"}, {"value", "version " + std::to_string(i)}}});
+  return link::encode(link::Switch{static_cast<CommandId>(i), r.id, link::Patch{patch}, ""}, link::Encoding::msgpack);
 }
 
-void SwitchFromPatch(benchmark::State& state) {
+void SwitchFromMessage(benchmark::State& state) {
   Running r = start(static_cast<std::size_t>(state.range(0)));
   std::int64_t version = 0;
-  double tick_thread_ns = 0;
+  Steps steps;
   for (auto _ : state) {
-    const Value next_json = r.json.patch(patch_for(++version));
-    ParseResult parsed = document_from_json(next_json);
-    if (!parsed.ok() || has_errors(check(parsed.document, r.registry))) {
+    state.PauseTiming();
+    const std::string bytes = message_for(r, ++version);
+    state.ResumeTiming();
+    steps.start();
+    link::Decoded decoded = link::decode(bytes, link::Encoding::msgpack);
+    if (!decoded) {
+      state.SkipWithError(decoded.error().message().c_str());
+      break;
+    }
+    const auto& request = std::get<link::Switch>(decoded.message());
+    steps.done(0);
+    auto next_json = std::make_shared<Value>(*r.json);
+    next_json->patch_inplace(std::get<link::Patch>(request.revision).operations);
+    steps.done(1);
+    ParseResult parsed = document_from_json(*next_json, "switch");
+    steps.done(2);
+    const std::uint32_t next_id = behavior_id_of(document_hash(parsed.document));
+    steps.done(3);
+    if (!parsed.ok() || has_errors(check(parsed.document, r.registry, no_behaviors(), {.warnings = false}))) {
       state.SkipWithError("B' does not read or check");
       break;
     }
+    steps.done(4);
     auto next = build_behavior(parsed.document, r.registry);
-    const auto boundary = std::chrono::steady_clock::now();
+    steps.done(5);
     if (auto refusal = switch_behavior(*r.behavior, *next)) {
       state.SkipWithError(refusal->message.c_str());
       break;
     }
-    tick_thread_ns += std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - boundary).count();
-    next->tick(Time::zero());  // B' ticking
-    r.behavior = std::move(next);
-    r.json = next_json;
+    steps.done(6);
+    r.behavior = std::move(next);  // the end of B, before B' ticks
+    r.json = std::move(next_json);
+    r.id = next_id;
+    steps.done(7);
+    r.behavior->tick(Time::zero());  // B' ticking
+    steps.done(6);
   }
-  state.counters["tick_thread_us"] =
-      benchmark::Counter(tick_thread_ns / 1000.0 / static_cast<double>(state.iterations()));
+  steps.report(state);
 }
-BENCHMARK(SwitchFromPatch)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(SwitchFromMessage)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace

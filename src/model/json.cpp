@@ -1,6 +1,8 @@
 #include "tandem/model/json.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "reader.hpp"
 
@@ -10,76 +12,252 @@ namespace {
 
 using detail::Event;
 
-Value names(const std::vector<Name>& list) {
-  Value out = Value::array();
-  for (const auto& n : list) out.push_back(n.text);
-  return out;
-}
+/// The JSON form, written field by field in the order of its objects' keys (sorted): the one
+/// description of the layout, for two writers. ValueWriter builds the Value (to_json); HashWriter
+/// streams the bytes of that Value's dump() into the hash without building it (document_hash).
+template <typename Out>
+class Emitter {
+public:
+  explicit Emitter(Out& out) : o_(out) {}
 
-Value position(const Position& p) {
-  return Value::array({p.x, p.y});
-}
+  void document(const Document& d) {
+    o_.begin_object();
+    field("author", d.author);
+    if (!d.date.empty()) field("date", d.date);
+    field("description", d.description);
+    o_.key("format");
+    o_.integer(d.format);
+    o_.key("interface");
+    o_.begin_object();
+    if (!d.interface.input_keys.empty()) names("input_keys", d.interface.input_keys);
+    names("outcomes", d.interface.outcomes);
+    if (!d.interface.output_keys.empty()) names("output_keys", d.interface.output_keys);
+    o_.end_object();
+    field("name", d.name);
+    if (!d.parameters.empty()) {
+      o_.key("parameters");
+      o_.begin_array();
+      for (const auto& p : d.parameters) parameter(p);
+      o_.end_array();
+    }
+    o_.key("root");
+    root(d.root);
+    if (!d.tags.empty()) {
+      o_.key("tags");
+      o_.begin_array();
+      for (const auto& t : d.tags) o_.string(t);
+      o_.end_array();
+    }
+    if (!d.userdata.empty()) userdata(d.userdata);
+    o_.end_object();
+  }
 
-Value userdata(const std::vector<UserdataEntry>& entries) {
-  Value out = Value::object();
-  for (const auto& e : entries) out[e.key] = e.value;
-  return out;
-}
+private:
+  void field(std::string_view key, std::string_view text) {
+    o_.key(key);
+    o_.string(text);
+  }
 
-void container_fields(Value& out, const Container& c, bool root) {
-  if (!root) {
-    if (!c.outcomes.empty()) out["outcomes"] = names(c.outcomes);
-    if (!c.input_keys.empty()) out["input_keys"] = names(c.input_keys);
-    if (!c.output_keys.empty()) out["output_keys"] = names(c.output_keys);
-    if (!c.userdata.empty()) out["userdata"] = userdata(c.userdata);
+  void names(std::string_view key, const std::vector<Name>& list) {
+    o_.key(key);
+    o_.begin_array();
+    for (const auto& n : list) o_.string(n.text);
+    o_.end_array();
   }
-  if (!c.initial.text.empty()) out["initial"] = c.initial.text;
-  if (!c.conditions.empty()) {
-    Value conditions = Value::array();
-    for (const auto& cond : c.conditions) {
-      Value when = Value::object();
-      for (const auto& w : cond.when) when[w.outcome] = w.target;
-      conditions.push_back({{"outcome", cond.outcome}, {"when", when}});
-    }
-    out["conditions"] = conditions;
+
+  void position(std::string_view key, const Position& p) {
+    o_.key(key);
+    o_.begin_array();
+    o_.number(p.x);
+    o_.number(p.y);
+    o_.end_array();
   }
-  if (!c.layout.empty()) {
-    Value layout = Value::object();
-    if (!c.layout.outcomes.empty()) {
-      for (const auto& [name, p] : c.layout.outcomes) layout["outcomes"][name] = position(p);
-    }
-    for (const auto& note : c.layout.notes) {
-      Value n{{"text", note.text}, {"position", position(note.position)}};
-      if (note.size) n["size"] = position(*note.size);
-      layout["notes"].push_back(n);
-    }
-    out["layout"] = layout;
-  }
-  Value states = Value::array();
-  for (const auto& s : c.states) {
-    Value j{{"name", s.name}};
-    switch (s.kind) {
-      case StateKind::implementation: j["implementation"] = s.implementation; break;
-      case StateKind::behavior: j["behavior"] = s.implementation; break;
-      case StateKind::container: j["container"] = to_string(s.container.kind); break;
-    }
-    if (s.kind != StateKind::container && !s.parameters.empty()) {
-      Value params = Value::object();
-      for (const auto& p : s.parameters) {
-        params[p.name] = p.is_reference() ? Value{{"$param", p.reference}} : p.literal;
+
+  /// A map written as a list in the model: its entries by key, the last of equal keys winning
+  /// (as assigning them one after the other to a JSON object does).
+  template <typename T, typename Key, typename Write>
+  void map(std::string_view key, const std::vector<T>& items, Key key_of, Write write) {
+    o_.key(key);
+    o_.begin_object();
+    const auto sorted = std::adjacent_find(items.begin(), items.end(), [&](const T& a, const T& b) {
+                          return !(std::string_view(key_of(a)) < std::string_view(key_of(b)));
+                        }) == items.end();
+    if (sorted) {  // the usual case: nothing to sort
+      for (const auto& item : items) {
+        o_.key(key_of(item));
+        write(item);
       }
-      j["parameters"] = params;
+    } else {
+      std::vector<const T*> order;
+      order.reserve(items.size());
+      for (const auto& item : items) order.push_back(&item);
+      std::stable_sort(order.begin(), order.end(), [&](const T* a, const T* b) {
+        return std::string_view(key_of(*a)) < std::string_view(key_of(*b));
+      });
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        if (i + 1 < order.size() && std::string_view(key_of(*order[i])) == std::string_view(key_of(*order[i + 1]))) {
+          continue;
+        }
+        o_.key(key_of(*order[i]));
+        write(*order[i]);
+      }
     }
-    for (const auto& t : s.transitions) j["transitions"][t.outcome] = t.target;
-    for (const auto& a : s.autonomy) j["autonomy"][a.outcome] = to_string(a.level);
-    for (const auto& r : s.remapping) j["remapping"][r.key] = r.to;
-    if (s.rate_hz && s.kind == StateKind::implementation) j["rate"] = *s.rate_hz;
-    if (s.position) j["position"] = position(*s.position);
-    if (s.kind == StateKind::container) container_fields(j, s.container, false);
-    states.push_back(std::move(j));
+    o_.end_object();
   }
-  out["states"] = std::move(states);
-}
+
+  void userdata(const std::vector<UserdataEntry>& entries) {
+    map(
+        "userdata", entries, [](const UserdataEntry& e) -> const std::string& { return e.key; },
+        [&](const UserdataEntry& e) { o_.value(e.value); });
+  }
+
+  void parameter(const BehaviorParameter& p) {
+    o_.begin_object();
+    if (p.default_value) {
+      o_.key("default");
+      o_.value(*p.default_value);
+    }
+    if (!p.hint.empty()) field("hint", p.hint);
+    if (!p.label.empty()) field("label", p.label);
+    if (p.max) {
+      o_.key("max");
+      o_.number(*p.max);
+    }
+    if (p.min) {
+      o_.key("min");
+      o_.number(*p.min);
+    }
+    field("name", p.name);
+    if (!p.options.empty()) {
+      o_.key("options");
+      o_.begin_array();
+      for (const auto& option : p.options) o_.string(option);
+      o_.end_array();
+    }
+    field("type", to_string(p.type));
+    o_.end_object();
+  }
+
+  // A state's keys and its container's interleave in sorted order: each is written in its place.
+
+  void root(const Container& c) {
+    o_.begin_object();
+    conditions(c);
+    field("container", to_string(c.kind));
+    if (!c.initial.text.empty()) field("initial", c.initial.text);
+    layout(c.layout);
+    states(c);
+    o_.end_object();
+  }
+
+  void state(const State& s) {
+    const bool nested = s.kind == StateKind::container;
+    const Container& c = s.container;
+    o_.begin_object();
+    if (!s.autonomy.empty()) {
+      map(
+          "autonomy", s.autonomy, [](const AutonomyGuard& a) -> const std::string& { return a.outcome; },
+          [&](const AutonomyGuard& a) { o_.string(to_string(a.level)); });
+    }
+    if (s.kind == StateKind::behavior) field("behavior", s.implementation);
+    if (nested) {
+      conditions(c);
+      field("container", to_string(c.kind));
+    }
+    if (s.kind == StateKind::implementation) field("implementation", s.implementation);
+    if (nested) {
+      if (!c.initial.text.empty()) field("initial", c.initial.text);
+      if (!c.input_keys.empty()) names("input_keys", c.input_keys);
+      layout(c.layout);
+    }
+    field("name", s.name);
+    if (nested) {
+      if (!c.outcomes.empty()) names("outcomes", c.outcomes);
+      if (!c.output_keys.empty()) names("output_keys", c.output_keys);
+    } else if (!s.parameters.empty()) {
+      map(
+          "parameters", s.parameters, [](const ParameterValue& p) -> const std::string& { return p.name; },
+          [&](const ParameterValue& p) {
+            if (!p.is_reference()) return o_.value(p.literal);
+            o_.begin_object();
+            field("$param", p.reference);
+            o_.end_object();
+          });
+    }
+    if (s.position) position("position", *s.position);
+    if (s.rate_hz && s.kind == StateKind::implementation) {
+      o_.key("rate");
+      o_.number(*s.rate_hz);
+    }
+    if (!s.remapping.empty()) {
+      map(
+          "remapping", s.remapping, [](const KeyRemap& r) -> const std::string& { return r.key; },
+          [&](const KeyRemap& r) { o_.string(r.to); });
+    }
+    if (nested) states(c);
+    if (!s.transitions.empty()) {
+      map(
+          "transitions", s.transitions, [](const Transition& t) -> const std::string& { return t.outcome; },
+          [&](const Transition& t) { o_.string(t.target); });
+    }
+    if (nested && !c.userdata.empty()) userdata(c.userdata);
+    o_.end_object();
+  }
+
+  void conditions(const Container& c) {
+    if (c.conditions.empty()) return;
+    o_.key("conditions");
+    o_.begin_array();
+    for (const auto& cond : c.conditions) {
+      o_.begin_object();
+      field("outcome", cond.outcome);
+      map(
+          "when", cond.when, [](const Transition& t) -> const std::string& { return t.outcome; },
+          [&](const Transition& t) { o_.string(t.target); });
+      o_.end_object();
+    }
+    o_.end_array();
+  }
+
+  void layout(const ContainerLayout& l) {
+    if (l.empty()) return;
+    o_.key("layout");
+    o_.begin_object();
+    if (!l.notes.empty()) {
+      o_.key("notes");
+      o_.begin_array();
+      for (const auto& note : l.notes) {
+        o_.begin_object();
+        position("position", note.position);
+        if (note.size) position("size", *note.size);
+        field("text", note.text);
+        o_.end_object();
+      }
+      o_.end_array();
+    }
+    if (!l.outcomes.empty()) {
+      using Entry = std::pair<std::string, Position>;
+      map(
+          "outcomes", l.outcomes, [](const Entry& e) -> const std::string& { return e.first; },
+          [&](const Entry& e) {
+            o_.begin_array();
+            o_.number(e.second.x);
+            o_.number(e.second.y);
+            o_.end_array();
+          });
+    }
+    o_.end_object();
+  }
+
+  void states(const Container& c) {
+    o_.key("states");
+    o_.begin_array();
+    for (const auto& s : c.states) state(s);
+    o_.end_array();
+  }
+
+  Out& o_;
+};
 
 /// A JSON value as the reader's events (see reader.hpp for what a source provides): a walk with an
 /// explicit stack, so that skipping a node costs nothing. Every member and item visited leaves a
@@ -278,8 +456,7 @@ private:
   mutable std::string printed_;
 };
 
-std::uint64_t fnv1a64(std::string_view text) noexcept {
-  std::uint64_t h = 14695981039346656037ull;
+std::uint64_t fnv1a64(std::string_view text, std::uint64_t h = 14695981039346656037ull) noexcept {
   for (const char c : text) {
     h ^= static_cast<std::uint8_t>(c);
     h *= 1099511628211ull;
@@ -287,33 +464,111 @@ std::uint64_t fnv1a64(std::string_view text) noexcept {
   return h;
 }
 
+/// Builds the Value; keys arrive sorted, so each goes at the end of its object.
+class ValueWriter {
+public:
+  Value result;
+
+  void begin_object() { open(Value::object()); }
+  void begin_array() { open(Value::array()); }
+  void end_object() { stack_.pop_back(); }
+  void end_array() { stack_.pop_back(); }
+  void key(std::string_view k) {
+    auto& object = stack_.back()->get_ref<Value::object_t&>();
+    pending_ = &object.emplace_hint(object.end(), std::string(k), nullptr)->second;
+  }
+  void string(std::string_view text) { slot() = std::string(text); }
+  void number(double x) { slot() = x; }
+  void integer(std::int64_t x) { slot() = x; }
+  void value(const Value& v) { slot() = v; }
+
+private:
+  void open(Value v) {
+    Value& s = slot();
+    s = std::move(v);
+    stack_.push_back(&s);
+  }
+  /// Where the next value goes: the root, after a key, or at the end of the open array.
+  Value& slot() {
+    if (stack_.empty()) return result;
+    if (Value* top = stack_.back(); top->is_array()) return top->get_ref<Value::array_t&>().emplace_back();
+    return *std::exchange(pending_, nullptr);
+  }
+
+  std::vector<Value*> stack_;  // the open objects and arrays: their places never move
+  Value* pending_ = nullptr;
+};
+
+/// Feeds the bytes of the compact dump() of the JSON into FNV-1a 64, building nothing.
+class HashWriter {
+public:
+  std::uint64_t hash = 14695981039346656037ull;
+
+  void begin_object() { open('{'); }
+  void begin_array() { open('['); }
+  void end_object() { close('}'); }
+  void end_array() { close(']'); }
+  void key(std::string_view k) {
+    separate();
+    quoted(k);
+    put(':');
+    after_key_ = true;
+  }
+  void string(std::string_view text) {
+    separate();
+    quoted(text);
+  }
+  void number(double x) { value(Value(x)); }
+  void integer(std::int64_t x) { value(Value(x)); }
+  void value(const Value& v) {
+    separate();
+    if (v.is_string()) return quoted(v.get_ref<const std::string&>());
+    hash = fnv1a64(v.dump(), hash);
+  }
+
+private:
+  void put(char c) { hash = fnv1a64(std::string_view(&c, 1), hash); }
+  void separate() {
+    if (after_key_) {
+      after_key_ = false;
+    } else if (!first_.empty()) {
+      if (!first_.back()) put(',');
+      first_.back() = false;
+    }
+  }
+  void open(char c) {
+    separate();
+    put(c);
+    first_.push_back(true);
+  }
+  void close(char c) {
+    first_.pop_back();
+    put(c);
+  }
+  /// As dump() writes a string: printable ASCII as it is; the rest (escapes, UTF-8) by dump() itself.
+  void quoted(std::string_view text) {
+    const bool plain = std::all_of(text.begin(), text.end(), [](char c) {
+      return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x80 && c != '"' && c != '\\';
+    });
+    if (!plain) {
+      hash = fnv1a64(Value(std::string(text)).dump(), hash);
+      return;
+    }
+    put('"');
+    hash = fnv1a64(text, hash);
+    put('"');
+  }
+
+  std::vector<bool> first_;  // per open object or array: nothing written in it yet
+  bool after_key_ = false;
+};
+
 }  // namespace
 
 Value to_json(const Document& d) {
-  Value out{{"format", d.format}, {"name", d.name}, {"description", d.description}, {"author", d.author}};
-  if (!d.date.empty()) out["date"] = d.date;
-  if (!d.tags.empty()) out["tags"] = d.tags;
-  for (const auto& p : d.parameters) {
-    Value j{{"name", p.name}, {"type", to_string(p.type)}};
-    if (!p.label.empty()) j["label"] = p.label;
-    if (!p.hint.empty()) j["hint"] = p.hint;
-    if (p.default_value) j["default"] = *p.default_value;
-    if (p.min) j["min"] = *p.min;
-    if (p.max) j["max"] = *p.max;
-    if (!p.options.empty()) j["options"] = p.options;
-    out["parameters"].push_back(std::move(j));
-  }
-  Value interface {
-    { "outcomes", names(d.interface.outcomes) }
-  };
-  if (!d.interface.input_keys.empty()) interface["input_keys"] = names(d.interface.input_keys);
-  if (!d.interface.output_keys.empty()) interface["output_keys"] = names(d.interface.output_keys);
-  out["interface"] = std::move(interface);
-  if (!d.userdata.empty()) out["userdata"] = userdata(d.userdata);
-  Value root{{"container", to_string(d.root.kind)}};
-  container_fields(root, d.root, true);
-  out["root"] = std::move(root);
-  return out;
+  ValueWriter out;
+  Emitter(out).document(d);
+  return std::move(out.result);
 }
 
 ParseResult document_from_json(const Value& json, std::string source) {
@@ -325,7 +580,9 @@ ParseResult document_from_json(const Value& json, std::string source) {
 
 std::string document_hash(const Document& document) {
   char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a64(to_json(document).dump())));
+  HashWriter out;
+  Emitter(out).document(document);
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(out.hash));
   return buf;
 }
 
