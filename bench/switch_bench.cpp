@@ -1,15 +1,17 @@
 // Runtime switch of a 1000-state behavior (DESIGN.md section 6, target <= 5 ms): from the arrival
 // of the Switch message's bytes (MessagePack, a JSON Patch against the running version) to B'
 // ticking, the locked state carried over. It is the onboard's work, step by step as
-// onboard::Onboard does it: decode the message, apply the patch to the running version's JSON,
-// read the document, hash it (the version id), check it and build it (on the worker thread while B
-// keeps ticking), then the switch conditions and the move of the running state at a tick boundary,
-// the end of B, and B' ticking. Each step's CPU time is a counter (µs per switch); tick_thread_us
-// is the part on the tick thread.
+// onboard::Onboard does it: decode the message, apply the patch in place to the running version's
+// JSON, read the document, hash it (the version id), make sure the patched JSON is the new
+// version's (for the next patch), check and build (on the worker thread while B keeps ticking),
+// then the switch conditions and the move of the running state at a tick boundary, the end of B
+// (its states and its document), and B' ticking. Each step's CPU time is a counter (µs per
+// switch); tick_thread_us is the part on the tick thread.
 //   build/bin/tandem-bench --benchmark_filter=Switch --benchmark_repetitions=5
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <ctime>
 
 #include "tandem/core/switch.hpp"
@@ -33,9 +35,9 @@ double thread_ns() {
 
 /// Adds the time since the last call to one of the steps.
 class Steps {
- public:
-  static constexpr std::size_t count = 8;
-  static constexpr std::array<const char*, count> names{"decode_us", "patch_us", "read_us",   "hash_us",
+public:
+  static constexpr std::size_t count = 9;
+  static constexpr std::array<const char*, count> names{"decode_us", "patch_us", "read_us",   "hash_us",    "json_us",
                                                         "check_us",  "build_us", "switch_us", "end_of_b_us"};
   void start() { last_ = thread_ns(); }
   void done(std::size_t step) {
@@ -46,10 +48,10 @@ class Steps {
   void report(benchmark::State& state) const {
     const auto n = static_cast<double>(state.iterations());
     for (std::size_t i = 0; i < count; ++i) state.counters[names[i]] = total_[i] / 1000.0 / n;
-    state.counters["tick_thread_us"] = (total_[6] + total_[7]) / 1000.0 / n;
+    state.counters["tick_thread_us"] = (total_[7] + total_[8]) / 1000.0 / n;
   }
 
- private:
+private:
   double last_ = 0;
   std::array<double, count> total_{};
 };
@@ -57,7 +59,8 @@ class Steps {
 struct Running {
   StateRegistry registry;
   std::unique_ptr<Behavior> behavior;
-  std::shared_ptr<const Value> json;  ///< the running version's JSON, as the onboard keeps it
+  std::shared_ptr<const Document> document;
+  std::shared_ptr<Value> json;  ///< the running version's JSON, as the onboard keeps it
   std::uint32_t id = 0;
 };
 
@@ -65,10 +68,10 @@ struct Running {
 Running start(std::size_t states) {
   Running r;
   r.registry.add(generated_step_implementation());
-  const Document doc = generate_document(states);
-  r.json = std::make_shared<const Value>(to_json(doc));
-  r.id = behavior_id_of(document_hash(doc));
-  r.behavior = build_behavior(doc, r.registry);
+  r.document = std::make_shared<const Document>(generate_document(states));
+  r.json = std::make_shared<Value>(to_json(*r.document));
+  r.id = behavior_id_of(document_hash(*r.document));
+  r.behavior = build_behavior(*r.document, r.registry);
   r.behavior->start(Time::zero());
   r.behavior->tick(Time::zero());
   r.behavior->submit({.id = 1, .action = command::Lock{}});
@@ -99,31 +102,35 @@ void SwitchFromMessage(benchmark::State& state) {
     }
     const auto& request = std::get<link::Switch>(decoded.message());
     steps.done(0);
-    auto next_json = std::make_shared<Value>(*r.json);
-    next_json->patch_inplace(std::get<link::Patch>(request.revision).operations);
+    std::shared_ptr<Value> json = std::move(r.json);
+    json->patch_inplace(std::get<link::Patch>(request.revision).operations);
     steps.done(1);
-    ParseResult parsed = document_from_json(*next_json, "switch");
+    ParseResult parsed = document_from_json(*json, "switch");
     steps.done(2);
     const std::uint32_t next_id = behavior_id_of(document_hash(parsed.document));
     steps.done(3);
-    if (!parsed.ok() || has_errors(check(parsed.document, r.registry, no_behaviors(), {.warnings = false}))) {
+    auto document = std::make_shared<const Document>(std::move(parsed.document));
+    if (!is_json_of(*json, *document)) *json = to_json(*document);
+    steps.done(4);
+    if (!parsed.ok() || has_errors(check(*document, r.registry, no_behaviors(), {.warnings = false}))) {
       state.SkipWithError("B' does not read or check");
       break;
     }
-    steps.done(4);
-    auto next = build_behavior(parsed.document, r.registry);
     steps.done(5);
+    auto next = build_behavior(*document, r.registry);
+    steps.done(6);
     if (auto refusal = switch_behavior(*r.behavior, *next)) {
       state.SkipWithError(refusal->message.c_str());
       break;
     }
-    steps.done(6);
-    r.behavior = std::move(next);  // the end of B, before B' ticks
-    r.json = std::move(next_json);
-    r.id = next_id;
     steps.done(7);
+    r.behavior = std::move(next);  // the end of B, before B' ticks
+    r.document = std::move(document);
+    r.json = std::move(json);
+    r.id = next_id;
+    steps.done(8);
     r.behavior->tick(Time::zero());  // B' ticking
-    steps.done(6);
+    steps.done(7);
   }
   steps.report(state);
 }

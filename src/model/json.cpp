@@ -563,12 +563,81 @@ private:
   bool after_key_ = false;
 };
 
+/// Compares a Value with what ValueWriter would build, as the emitter goes, building nothing.
+class Matcher {
+public:
+  explicit Matcher(const Value& json) : root_(&json) {}
+  [[nodiscard]] bool same() const noexcept { return same_; }
+
+  void begin_object() { open(Value::value_t::object); }
+  void begin_array() { open(Value::value_t::array); }
+  void end_object() { close(); }
+  void end_array() { close(); }
+  void key(std::string_view k) {
+    if (!same_) return;
+    Open& top = stack_.back();
+    if (top.it == top.end || top.it.key() != k) return fail();
+    pending_ = &top.it.value();
+    ++top.it;
+  }
+  void string(std::string_view text) {
+    if (const Value* v = next(); v && !(v->is_string() && v->get_ref<const std::string&>() == text)) fail();
+  }
+  void number(double x) { value(Value(x)); }
+  void integer(std::int64_t x) { value(Value(x)); }
+  void value(const Value& x) {
+    if (const Value* v = next(); v && *v != x) fail();
+  }
+
+private:
+  struct Open {
+    Value::const_iterator it, end;
+  };
+  void fail() noexcept { same_ = false; }
+  /// The value the next one written is compared with; nullptr once they differ.
+  const Value* next() {
+    if (!same_) return nullptr;
+    if (stack_.empty()) return std::exchange(root_, nullptr);
+    Open& top = stack_.back();
+    if (!pending_) {  // in an array
+      if (top.it == top.end) {
+        fail();
+        return nullptr;
+      }
+      return &*top.it++;
+    }
+    return std::exchange(pending_, nullptr);
+  }
+  void open(Value::value_t type) {
+    const Value* v = next();
+    if (!v) return;
+    if (v->type() != type) return fail();
+    stack_.push_back({v->cbegin(), v->cend()});
+  }
+  void close() {
+    if (!same_) return;
+    if (stack_.back().it != stack_.back().end) return fail();  // more than the document has
+    stack_.pop_back();
+  }
+
+  const Value* root_;
+  const Value* pending_ = nullptr;
+  std::vector<Open> stack_;
+  bool same_ = true;
+};
+
 }  // namespace
 
 Value to_json(const Document& d) {
   ValueWriter out;
   Emitter(out).document(d);
   return std::move(out.result);
+}
+
+bool is_json_of(const Value& json, const Document& document) {
+  Matcher match(json);
+  Emitter(match).document(document);
+  return match.same();
 }
 
 ParseResult document_from_json(const Value& json, std::string source) {

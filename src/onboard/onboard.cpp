@@ -347,6 +347,7 @@ void Onboard::on_message(const link::SessionInfo& session, link::Message message
 }
 
 engine::Preparation Onboard::prepare(Version version, const BehaviorOptions& options, bool for_switch) const {
+  version.json.reset();  // the running version's only holder patches it in place
   model::BehaviorSet behaviors;
   {
     const std::lock_guard lock(mutex_);
@@ -385,13 +386,13 @@ engine::Preparation Onboard::prepare(Version version, const BehaviorOptions& opt
 }
 
 void Onboard::on_start(const link::SessionInfo& session, const link::Start& start) {
-  Value json;
+  auto json = std::make_shared<Value>();
   std::string own_hash;
   {
     const std::lock_guard lock(mutex_);
     const auto base = library_.find(start.behavior);
     if (base) {
-      json = model::to_json(*base);
+      *json = model::to_json(*base);
       own_hash = hashes_[start.behavior];
     }
     if (std::holds_alternative<std::monostate>(start.revision) || std::holds_alternative<link::Patch>(start.revision)) {
@@ -403,16 +404,16 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
   }
   if (const auto* patch = std::get_if<link::Patch>(&start.revision)) {
     try {
-      json = json.patch(patch->operations);
+      json->patch_inplace(patch->operations);
     } catch (const std::exception& e) {
       return refuse(session, start.id,
                     "the patch does not apply to the robot's version " + own_hash + " of '" + start.behavior +
                         "': " + e.what() + "; send the whole document");
     }
   } else if (const auto* whole = std::get_if<link::Document>(&start.revision)) {
-    json = whole->content;
+    *json = whole->content;
   }
-  model::ParseResult parsed = model::document_from_json(json, "start of '" + start.behavior + "'");
+  model::ParseResult parsed = model::document_from_json(*json, "start of '" + start.behavior + "'");
   if (!parsed.ok()) return refuse(session, start.id, "the document is not valid: " + first_errors(parsed.diagnostics));
   Version v;
   v.hash = model::document_hash(parsed.document);
@@ -428,6 +429,7 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
     return refuse(session, start.id, e.what());
   }
   v.document = std::make_shared<const model::Document>(std::move(parsed.document));
+  keep_json(v, std::move(json));
   BehaviorOptions options;
   options.inputs = pairs_of(start.inputs);
   options.autonomy = start.autonomy.value_or(Autonomy::high);
@@ -446,23 +448,28 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
     const std::lock_guard lock(mutex_);
     if (!running_) return refuse(session, request.id, "switch refused: no behavior runs");
     running = *running_;
+    running_->json.reset();  // taken: patched below, it becomes the next version's JSON
   }
   if (request.base != 0 && request.base != running.id) {
     return refuse(session, request.id,
                   "switch refused: the new version was made against behavior " + std::to_string(request.base) +
                       ", but " + std::to_string(running.id) + " runs; attach and edit the running version");
   }
-  Value json;
+  std::shared_ptr<Value> json = std::move(running.json);
   if (const auto* patch = std::get_if<link::Patch>(&request.revision)) {
+    // In place when nobody else holds it (the usual case): a large document is not copied.
+    if (!json || json.use_count() > 1) {
+      json = std::make_shared<Value>(json ? *json : model::to_json(*running.document));
+    }
     try {
-      json = model::to_json(*running.document).patch(patch->operations);
+      json->patch_inplace(patch->operations);
     } catch (const std::exception& e) {
       return refuse(session, request.id, std::string("switch refused: the patch does not apply: ") + e.what());
     }
   } else {
-    json = std::get<link::Document>(request.revision).content;
+    json = std::make_shared<Value>(std::get<link::Document>(request.revision).content);
   }
-  model::ParseResult parsed = model::document_from_json(json, "switch of '" + running.document->name + "'");
+  model::ParseResult parsed = model::document_from_json(*json, "switch of '" + running.document->name + "'");
   if (!parsed.ok()) {
     return refuse(session, request.id,
                   "switch refused: the new version is not valid: " + first_errors(parsed.diagnostics));
@@ -476,6 +483,7 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
   next.id = model::behavior_id_of(next.hash);
   next.parameters = running.parameters;
   next.document = std::make_shared<const model::Document>(std::move(parsed.document));
+  keep_json(next, std::move(json));
   auto preparation = prepare(next, {}, true);
   {
     const std::lock_guard lock(mutex_);
@@ -483,6 +491,12 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
     senders_[request.id] = session.id;
   }
   executive_.switch_to(std::move(preparation), request.id);
+}
+
+void Onboard::keep_json(Version& version, std::shared_ptr<Value> json) {
+  // A patch made by diffing two versions' JSON (as stations do) gives exactly the new one's.
+  if (!model::is_json_of(*json, *version.document)) *json = model::to_json(*version.document);
+  version.json = std::move(json);
 }
 
 }  // namespace tandem::onboard

@@ -339,3 +339,40 @@ TEST(JsonReading, DiagnosticsShowThePointerLikeAUriFragment) {
       "switch of 'Valid'#/root/states/0/rate: error: rate must be a number, not the string \"fast\" [wrong-type]");
   EXPECT_EQ(to_json(r.diagnostics)[0]["pointer"], "/root/states/0/rate");
 }
+
+TEST(JsonReading, IsJsonOfTellsWhetherAJsonIsExactlyTheDocumentsJson) {
+  for (const auto& [name, yaml] : every_document()) {
+    const ParseResult r = parse_document(yaml, name);
+    if (r.ok()) {
+      EXPECT_TRUE(is_json_of(to_json(r.document), r.document)) << name;
+    }
+  }
+  const Value base = valid_json();
+  const Document d = document_from_json(base).document;
+  // A patch made by diffing two versions' JSON gives exactly the new version's JSON.
+  Document edited = d;
+  edited.description = "edited";
+  edited.root.states[0].transitions[0].target = "done";
+  Value patched = base;
+  patched.patch_inplace(Value::diff(base, to_json(edited)));
+  EXPECT_TRUE(is_json_of(patched, edited));
+  EXPECT_FALSE(is_json_of(patched, d));
+  // Numbers are compared as numbers: 2 and 2.0 are the same rate.
+  EXPECT_TRUE(is_json_of(with(base, "/root/states/0/rate", 2), d));
+  // What reads as the same document but is not its JSON.
+  const Value discard = Value::value_t::discarded;
+  for (const auto& [pointer, value] : std::vector<std::pair<std::string, Value>>{
+           {"/tags", Value::array()},
+           {"/date", ""},
+           {"/description", discard},
+           {"/root/states/0/remapping", Value::object()},
+           {"/root/states/0/position", {3, 4, 5}},
+           {"/root/states/0/position", {3}},
+           {"/root/states/0/name", "b"},
+           {"/root/states/2", {{"name", "c"}, {"implementation", "Log"}}},
+       }) {
+    EXPECT_FALSE(is_json_of(with(base, pointer, value), d)) << pointer;
+  }
+  EXPECT_FALSE(is_json_of(Value::array(), d));
+  EXPECT_FALSE(is_json_of(Value(), d));
+}

@@ -17,9 +17,14 @@
 namespace tandem::model {
 
 [[nodiscard]] Value to_json(const Document& document);
+/// Whether `json` is exactly to_json(document) (objects and arrays alike, numbers equal as
+/// numbers), found without building it: a JSON that patches turned into a version can then stand
+/// for that version's JSON, against which the next patch is made.
+[[nodiscard]] bool is_json_of(const Value& json, const Document& document);
 
-/// Reads a document from its JSON form with the same checks as the YAML reader; diagnostics name
-/// `source` and the line in the JSON as printed with two-space indentation.
+/// Reads a document from its JSON form with the reader of the YAML form (the same Document, the
+/// same checks and messages); its diagnostics name `source` and the JSON Pointer of the value
+/// (Diagnostic::pointer), and the Document's locations stay unknown.
 [[nodiscard]] ParseResult document_from_json(const Value& json, std::string source = "<json>");
 
 /// The version of a document: 16 hex digits of FNV-1a 64 over its sorted JSON.

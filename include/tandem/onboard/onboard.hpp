@@ -62,6 +62,9 @@ private:
     std::string hash;
     std::uint32_t id = 0;
     std::vector<std::pair<std::string, Value>> parameters;
+    /// to_json(*document), against which patches are made: the next switch patches it in place
+    /// (taking it), so that a switch copies no document. Made again when missing.
+    std::shared_ptr<Value> json;
   };
   class Relay;
   class Compiled;
@@ -72,6 +75,8 @@ private:
   void refuse(const link::SessionInfo& session, CommandId command, std::string reason);
   void accept(SessionId session, CommandId command);
   [[nodiscard]] engine::Preparation prepare(Version version, const BehaviorOptions& options, bool for_switch) const;
+  /// Sets version.json to `json` when it is the version's JSON, else to one made from the document.
+  static void keep_json(Version& version, std::shared_ptr<Value> json);
   void log(Severity severity, const std::string& message) const;
 
   Options options_;
