@@ -4,6 +4,7 @@
 // behaviors are resolved once each; their cycles are found by a depth-first search.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <set>
@@ -93,7 +94,7 @@ struct Scope {
 
 /// Bit sets over the keys of one container, for the data-flow analysis.
 class KeySet {
- public:
+public:
   KeySet() = default;
   KeySet(std::size_t n, bool full) : words_((n + 63) / 64, full ? ~0ull : 0ull) {}
   void set(std::size_t i) { words_[i / 64] |= 1ull << (i % 64); }
@@ -113,12 +114,66 @@ class KeySet {
   }
   bool operator==(const KeySet&) const = default;
 
- private:
+private:
   std::vector<std::uint64_t> words_;
 };
 
+/// A set of the few names of one list (a state's outcomes, the keys it remaps, ...): a linear
+/// search, with no allocation up to eight of them, where a std::set allocates every node.
+class FewNames {
+public:
+  /// False when `name` is in the set already.
+  bool insert(std::string_view name) {
+    if (contains(name)) return false;
+    if (size_ < inline_.size()) {
+      inline_[size_] = name;
+    } else {
+      more_.push_back(name);
+    }
+    ++size_;
+    return true;
+  }
+  [[nodiscard]] bool contains(std::string_view name) const noexcept {
+    const std::size_t n = std::min(size_, inline_.size());
+    return std::find(inline_.begin(), inline_.begin() + static_cast<std::ptrdiff_t>(n), name) !=
+               inline_.begin() + static_cast<std::ptrdiff_t>(n) ||
+           std::find(more_.begin(), more_.end(), name) != more_.end();
+  }
+
+private:
+  std::array<std::string_view, 8> inline_{};
+  std::size_t size_ = 0;
+  std::vector<std::string_view> more_;
+};
+
+/// The path a diagnostic names: a container's, or a state's, made only when a diagnostic needs it.
+class PathOf {
+public:
+  PathOf(std::string_view path) noexcept : parent_(path) {}    // NOLINT(google-explicit-constructor)
+  PathOf(const std::string& path) noexcept : parent_(path) {}  // NOLINT(google-explicit-constructor)
+  PathOf(const char* path) noexcept : parent_(path) {}         // NOLINT(google-explicit-constructor)
+  PathOf(std::string_view parent, std::string_view state) noexcept : parent_(parent), state_(state), child_(true) {}
+  [[nodiscard]] std::string str() const {
+    return child_ ? child_path(parent_, state_.empty() ? "?" : state_) : std::string(parent_);
+  }
+
+private:
+  std::string_view parent_, state_;
+  bool child_ = false;
+};
+
+/// "state 'a' (Log)", "state 'b' (behavior 'Other')": how messages name a state, made when needed.
+struct Who {
+  std::string_view state, implementation;
+  bool behavior = false;
+  [[nodiscard]] std::string str() const {
+    return "state " + quote(state) +
+           (behavior ? " (behavior " + quote(implementation) + ")" : " (" + std::string(implementation) + ")");
+  }
+};
+
 class Checker {
- public:
+public:
   Checker(const StateRegistry& registry, const BehaviorResolver& resolver, const CheckOptions& options,
           std::vector<Diagnostic>& out)
       : registry_(registry), resolver_(resolver), options_(options), out_(out) {}
@@ -137,18 +192,18 @@ class Checker {
     }
   }
 
- private:
+private:
   // ---- reporting ----
 
-  void report(Severity severity, std::string_view code, std::string message, std::string path, Location where) {
+  void report(Severity severity, std::string_view code, std::string message, const PathOf& path, Location where) {
     if (severity == Severity::warning && !options_.warnings) return;
-    out_.push_back({severity, std::string(code), prefix_ + std::move(message), std::move(path), doc_->file, where});
+    out_.push_back({severity, std::string(code), prefix_ + std::move(message), path.str(), doc_->file, where});
   }
-  void error(std::string_view code, std::string message, std::string path, Location where) {
-    report(Severity::error, code, std::move(message), std::move(path), where);
+  void error(std::string_view code, std::string message, const PathOf& path, Location where) {
+    report(Severity::error, code, std::move(message), path, where);
   }
-  void warning(std::string_view code, std::string message, std::string path, Location where) {
-    report(Severity::warning, code, std::move(message), std::move(path), where);
+  void warning(std::string_view code, std::string message, const PathOf& path, Location where) {
+    report(Severity::warning, code, std::move(message), path, where);
   }
 
   std::shared_ptr<const Document> resolve(std::string_view name) {
@@ -213,7 +268,7 @@ class Checker {
   }
 
   void behavior_parameters(const Document& d) {
-    std::set<std::string_view> names;
+    FewNames names;
     for (const auto& p : d.parameters) {
       const std::string what = "behavior parameter " + quote(p.name);
       if (p.name.empty()) {
@@ -221,7 +276,7 @@ class Checker {
       } else if (!is_identifier(p.name)) {
         error("identifier-invalid",
               what + " is not an identifier: use letters, digits and '_', not starting with a digit", "", p.where);
-      } else if (!names.insert(p.name).second) {
+      } else if (!names.insert(p.name)) {
         error("parameter-duplicate", "two behavior parameters are called " + quote(p.name) + ": rename one", "",
               p.where);
       }
@@ -255,15 +310,15 @@ class Checker {
   }
 
   /// Outcomes and keys a container declares: identifiers, no duplicates, no 'preempted'.
-  void declared_names(const std::vector<Name>& names, std::string_view what, const std::string& path, bool outcomes) {
-    std::set<std::string_view> seen;
+  void declared_names(const std::vector<Name>& names, std::string_view what, const PathOf& path, bool outcomes) {
+    FewNames seen;
     for (const auto& n : names) {
       if (!is_identifier(n.text)) {
         error("identifier-invalid",
               "the " + std::string(what) + " " + quote(n.text) +
                   " is not an identifier: use letters, digits and '_', not starting with a digit",
               path, n.where);
-      } else if (!seen.insert(n.text).second) {
+      } else if (!seen.insert(n.text)) {
         error("duplicate-name", "the " + std::string(what) + " " + quote(n.text) + " is declared twice: keep one", path,
               n.where);
       }
@@ -274,12 +329,12 @@ class Checker {
     }
   }
 
-  void defaults(const std::vector<UserdataEntry>& entries, const std::string& path) {
-    std::set<std::string_view> seen;
+  void defaults(const std::vector<UserdataEntry>& entries, const PathOf& path) {
+    FewNames seen;
     for (const auto& e : entries) {
       if (!is_identifier(e.key)) {
         error("identifier-invalid", "the userdata key " + quote(e.key) + " is not an identifier", path, e.where);
-      } else if (!seen.insert(e.key).second) {
+      } else if (!seen.insert(e.key)) {
         error("duplicate-name", "the userdata key " + quote(e.key) + " has two defaults: keep one", path, e.where);
       }
     }
@@ -309,7 +364,7 @@ class Checker {
     index.reserve(c.states.size());
     for (std::size_t i = 0; i < c.states.size(); ++i) {
       const State& s = c.states[i];
-      const std::string spath = child_path(path, s.name.empty() ? "?" : s.name);
+      const PathOf spath(path, s.name);
       if (s.name.empty()) {
         error("identifier-invalid", "a state has no name: give it one under 'name:'", spath, s.where);
       } else if (!is_identifier(s.name)) {
@@ -344,8 +399,7 @@ class Checker {
     exits.resize(scope.outcomes.size());
     if (c.kind != ContainerKind::concurrency) {
       for (std::size_t i = 0; i < c.states.size(); ++i) {
-        transitions(c.states[i], faces[i], index, scope, child_path(path, c.states[i].name), kind, successors[i], exits,
-                    i);
+        transitions(c.states[i], faces[i], index, scope, PathOf(path, c.states[i].name), kind, successors[i], exits, i);
       }
       if (const auto it = index.find(c.initial.text); it != index.end()) {
         std::vector<std::size_t> stack{it->second};
@@ -403,7 +457,7 @@ class Checker {
                 "of its outcomes",
             path, c.where);
     }
-    std::vector<std::set<std::string_view>> used(c.states.size());
+    std::vector<FewNames> used(c.states.size());
     std::vector<bool> outcome_used(scope.outcomes.size(), false);
     for (const auto& cond : c.conditions) {
       const auto o = std::find(scope.outcomes.begin(), scope.outcomes.end(), cond.outcome);
@@ -421,7 +475,7 @@ class Checker {
                   " names no child: list the (child: outcome) pairs that must all hold",
               path, cond.where);
       }
-      std::set<std::string_view> children;
+      FewNames children;
       for (const auto& pair : cond.when) {
         const auto it = index.find(pair.outcome);
         if (it == index.end()) {
@@ -431,7 +485,7 @@ class Checker {
                 path, pair.where);
           continue;
         }
-        if (!children.insert(pair.outcome).second) {
+        if (!children.insert(pair.outcome)) {
           error("duplicate-name",
                 "the condition for " + quote(cond.outcome) + " names child " + quote(pair.outcome) + " twice", path,
                 pair.where);
@@ -449,7 +503,7 @@ class Checker {
     for (std::size_t i = 0; i < c.states.size(); ++i) {
       if (!faces[i].known) continue;
       for (const auto& o : faces[i].outcomes) {
-        if (!used[i].count(o)) {
+        if (!used[i].contains(o)) {
           warning("concurrency-outcome-unused",
                   "no condition of " + where_text + " waits for outcome " + quote(o) + " of " +
                       quote(c.states[i].name) + ": when it ends so, the container waits for its other children",
@@ -467,7 +521,7 @@ class Checker {
 
   // ---- states ----
 
-  Face state(const State& s, const Scope& scope, const std::string& path) {
+  Face state(const State& s, const Scope& scope, const PathOf& path) {
     Face face;
     if (s.rate_hz && !(std::isfinite(*s.rate_hz) && *s.rate_hz > 0)) {
       error("rate-invalid",
@@ -504,19 +558,19 @@ class Checker {
             path, s.transitions.front().where);
     }
     if (!face.known) return face;
-    std::set<std::string_view> guarded;
+    FewNames guarded;
     for (const auto& g : s.autonomy) {
       if (!face.has_outcome(g.outcome)) {
         error("autonomy-outcome-unknown",
               "state " + quote(s.name) + " sets the autonomy of outcome " + quote(g.outcome) +
                   ", which it does not have (its outcomes: " + list(face.outcomes) + ")",
               path, g.where);
-      } else if (!guarded.insert(g.outcome).second) {
+      } else if (!guarded.insert(g.outcome)) {
         error("duplicate-name", "state " + quote(s.name) + " sets the autonomy of " + quote(g.outcome) + " twice", path,
               g.where);
       }
     }
-    std::set<std::string_view> remapped;
+    FewNames remapped;
     for (const auto& r : s.remapping) {
       if (!face.has_key(r.key)) {
         error("remapping-invalid",
@@ -528,14 +582,14 @@ class Checker {
               "state " + quote(s.name) + " remaps key " + quote(r.key) + " to " + quote(r.to) +
                   ", which is not an identifier",
               path, r.where);
-      } else if (!remapped.insert(r.key).second) {
+      } else if (!remapped.insert(r.key)) {
         error("duplicate-name", "state " + quote(s.name) + " remaps key " + quote(r.key) + " twice", path, r.where);
       }
     }
     return face;
   }
 
-  Face leaf(const State& s, const std::string& path) {
+  Face leaf(const State& s, const PathOf& path) {
     Face face;
     const auto impl = registry_.find(s.implementation);
     if (!impl) {
@@ -548,7 +602,7 @@ class Checker {
       error("implementation-unknown", "state " + quote(s.name) + ": " + why, path, s.where);
       return face;
     }
-    const std::string who = "state " + quote(s.name) + " (" + impl->name + ")";
+    const Who who{s.name, impl->name};
     const bool complete = parameter_values(s, impl->spec.parameters, who, path, "");
     const StateSpec* spec = &impl->spec;
     if (impl->specialize) {
@@ -556,12 +610,13 @@ class Checker {
         try {
           Parameters given;
           for (const auto& pv : s.parameters) given.set(pv.name, *value_of(pv));
-          const Parameters resolved = Parameters::resolve(who, impl->spec, given);
+          const Parameters resolved = Parameters::resolve(who.str(), impl->spec, given);
           owned_specs_.push_back(impl->instance_spec(resolved));
           validate_spec(impl->name, owned_specs_.back());
           spec = &owned_specs_.back();
         } catch (const std::exception& e) {
-          error("instance-rejected", who + " cannot be made with these parameter values: " + e.what(), path, s.where);
+          error("instance-rejected", who.str() + " cannot be made with these parameter values: " + e.what(), path,
+                s.where);
           return face;
         }
       }
@@ -583,29 +638,29 @@ class Checker {
 
   /// Checks the values of `s` against `declared`. True when every value is known (so that the
   /// implementation can be asked for the instance's interface).
-  bool parameter_values(const State& s, const std::vector<ParameterSpec>& declared, const std::string& who,
-                        const std::string& path, const std::string& of) {
+  bool parameter_values(const State& s, const std::vector<ParameterSpec>& declared, const Who& who, const PathOf& path,
+                        const std::string& of) {
     bool complete = true;
-    std::set<std::string_view> given;
+    FewNames given;
     for (const auto& pv : s.parameters) {
       const auto spec =
           std::find_if(declared.begin(), declared.end(), [&](const ParameterSpec& p) { return p.name == pv.name; });
-      if (!given.insert(pv.name).second) {
-        error("duplicate-name", who + " sets parameter " + quote(pv.name) + " twice", path, pv.where);
+      if (!given.insert(pv.name)) {
+        error("duplicate-name", who.str() + " sets parameter " + quote(pv.name) + " twice", path, pv.where);
         continue;
       }
       if (spec == declared.end()) {
         std::vector<std::string_view> names;
         for (const auto& p : declared) names.push_back(p.name);
         error("parameter-unknown",
-              who + " has no parameter " + quote(pv.name) + of + " (its parameters: " + list(names) + ")", path,
+              who.str() + " has no parameter " + quote(pv.name) + of + " (its parameters: " + list(names) + ")", path,
               pv.where);
         complete = false;
         continue;
       }
       if (!pv.is_reference()) {
         if (auto why = parameter_mismatch(*spec, pv.literal)) {
-          error("parameter-mismatch", who + ": parameter " + quote(pv.name) + " " + *why, path, pv.where);
+          error("parameter-mismatch", who.str() + ": parameter " + quote(pv.name) + " " + *why, path, pv.where);
           complete = false;
         }
         continue;
@@ -615,7 +670,7 @@ class Checker {
         std::vector<std::string_view> names;
         for (const auto& p : doc_->parameters) names.push_back(p.name);
         error("parameter-reference-unknown",
-              who + ": parameter " + quote(pv.name) + " refers to behavior parameter " + quote(pv.reference) +
+              who.str() + ": parameter " + quote(pv.name) + " refers to behavior parameter " + quote(pv.reference) +
                   ", which the behavior does not have (its parameters: " + list(names) + ")",
               path, pv.where);
         complete = false;
@@ -623,7 +678,7 @@ class Checker {
       }
       if (!type_fits(*bp, *spec)) {
         error("parameter-reference-mismatch",
-              who + ": parameter " + quote(pv.name) + " expects " + std::string(type_word(spec->type)) +
+              who.str() + ": parameter " + quote(pv.name) + " expects " + std::string(type_word(spec->type)) +
                   ", but behavior parameter " + quote(bp->name) + " is " + std::string(to_string(bp->type)) +
                   (bp->type == ParameterType::enumeration && spec->type == ParamType::enumeration
                        ? " with options the state does not have"
@@ -635,8 +690,8 @@ class Checker {
       if (bp->default_value) {
         if (auto why = parameter_mismatch(*spec, *bp->default_value)) {
           error("parameter-reference-mismatch",
-                who + ": parameter " + quote(pv.name) + " gets the default of behavior parameter " + quote(bp->name) +
-                    ", which " + *why,
+                who.str() + ": parameter " + quote(pv.name) + " gets the default of behavior parameter " +
+                    quote(bp->name) + ", which " + *why,
                 path, pv.where);
           complete = false;
         }
@@ -645,17 +700,17 @@ class Checker {
       }
     }
     for (const auto& p : declared) {
-      if (!p.default_value && !given.count(p.name)) {
+      if (!p.default_value && !given.contains(p.name)) {
         error("parameter-missing",
-              who + " gives no value to parameter " + quote(p.name) + of + ", which has no default: give it one", path,
-              s.where);
+              who.str() + " gives no value to parameter " + quote(p.name) + of + ", which has no default: give it one",
+              path, s.where);
         complete = false;
       }
     }
     return complete;
   }
 
-  Face embedded(const State& s, const std::string& path) {
+  Face embedded(const State& s, const PathOf& path) {
     Face face;
     const auto d = resolve(s.implementation);
     if (!d) {
@@ -668,7 +723,7 @@ class Checker {
     std::vector<ParameterSpec> declared;
     declared.reserve(d->parameters.size());
     for (const auto& p : d->parameters) declared.push_back(p.spec());
-    (void)parameter_values(s, declared, "state " + quote(s.name) + " (behavior " + quote(d->name) + ")", path, "");
+    (void)parameter_values(s, declared, Who{s.name, d->name, true}, path, "");
     face.known = true;
     for (const auto& n : d->interface.outcomes) face.outcomes.push_back(n.text);
     for (const auto& n : d->interface.input_keys) face.inputs.push_back(n.text);
@@ -678,10 +733,10 @@ class Checker {
   }
 
   void transitions(const State& s, const Face& face, const std::unordered_map<std::string_view, std::size_t>& index,
-                   const Scope& scope, const std::string& path, const std::string& kind,
+                   const Scope& scope, const PathOf& path, const std::string& kind,
                    std::vector<std::size_t>& successors,
                    std::vector<std::vector<std::pair<std::size_t, std::size_t>>>& exits, std::size_t self) {
-    std::set<std::string_view> connected;
+    FewNames connected;
     for (const auto& t : s.transitions) {
       std::optional<std::size_t> outcome_index;
       if (face.known) {
@@ -695,7 +750,7 @@ class Checker {
         }
         outcome_index = static_cast<std::size_t>(o - face.outcomes.begin());
       }
-      if (!connected.insert(t.outcome).second) {
+      if (!connected.insert(t.outcome)) {
         error("duplicate-name", "state " + quote(s.name) + " connects outcome " + quote(t.outcome) + " twice", path,
               t.where);
         continue;
@@ -721,7 +776,7 @@ class Checker {
     }
     if (!face.known) return;
     for (const auto& o : face.outcomes) {
-      if (!connected.count(o)) {
+      if (!connected.contains(o)) {
         error("outcome-unconnected",
               "state " + quote(s.name) + " leaves outcome " + quote(o) + " unconnected: connect it to a state or " +
                   "to an outcome of the " + kind,

@@ -1,6 +1,9 @@
 #include "tandem/model/json.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -266,6 +269,7 @@ class JsonSource {
 public:
   using Place = std::uint32_t;
   static constexpr bool unique_keys = true;
+  static constexpr bool stable_text = true;  // keys and strings live in the Value
   static constexpr std::string_view reference_syntax = R"({"$param": NAME})";
   static constexpr std::string_view document_shape = R"(an object with "format": 1)";
   static constexpr std::string_view format_hint = R"("format": 1)";
@@ -336,6 +340,10 @@ public:
     } else if (type_ == Event::sequence) {
       leave(Event::sequence_end);
     }
+  }
+
+  [[nodiscard]] std::size_t size() const noexcept {
+    return type_ == Event::mapping || type_ == Event::sequence ? node_->size() : 0;
   }
 
   [[nodiscard]] static const char* shape(Event e) noexcept {
@@ -518,15 +526,31 @@ public:
     separate();
     quoted(text);
   }
-  void number(double x) { value(Value(x)); }
-  void integer(std::int64_t x) { value(Value(x)); }
-  void value(const Value& v) {
+  /// As dump() writes numbers: the shortest form that reads back (nlohmann's own), null when not finite.
+  void number(double x) {
     separate();
-    if (v.is_string()) return quoted(v.get_ref<const std::string&>());
-    hash = fnv1a64(v.dump(), hash);
+    if (!std::isfinite(x)) return bytes("null");
+    std::array<char, 64> buf{};
+    bytes({buf.data(),
+           static_cast<std::size_t>(nlohmann::detail::to_chars(buf.data(), buf.data() + buf.size(), x) - buf.data())});
+  }
+  void integer(std::int64_t x) {
+    separate();
+    std::array<char, 24> buf{};
+    bytes(
+        {buf.data(), static_cast<std::size_t>(std::to_chars(buf.data(), buf.data() + buf.size(), x).ptr - buf.data())});
+  }
+  void value(const Value& v) {
+    switch (v.type()) {
+      case Value::value_t::string: separate(); return quoted(v.get_ref<const std::string&>());
+      case Value::value_t::number_float: return number(v.get<double>());
+      case Value::value_t::number_integer: return integer(v.get<std::int64_t>());
+      default: separate(); hash = fnv1a64(v.dump(), hash);
+    }
   }
 
 private:
+  void bytes(std::string_view text) { hash = fnv1a64(text, hash); }
   void put(char c) { hash = fnv1a64(std::string_view(&c, 1), hash); }
   void separate() {
     if (after_key_) {

@@ -28,6 +28,7 @@ class YamlSource {
 public:
   using Place = Location;
   static constexpr bool unique_keys = false;
+  static constexpr bool stable_text = false;
   static constexpr std::string_view reference_syntax = "!param NAME";
   static constexpr std::string_view document_shape = "a mapping starting with 'format: 1'";
   static constexpr std::string_view format_hint = "'format: 1' as its first line";
@@ -105,6 +106,9 @@ public:
       if (type_ == Event::mapping_end || type_ == Event::sequence_end) --depth;
     }
   }
+
+  /// Unknown before the node is read.
+  [[nodiscard]] static std::size_t size() noexcept { return 0; }
 
   [[nodiscard]] static const char* shape(Event e) noexcept {
     switch (e) {

@@ -11,6 +11,7 @@
 // A source provides:
 //   using Place;                          where an event is (cheap to copy)
 //   static constexpr bool unique_keys;    its mappings cannot repeat a key (JSON objects)
+//   static constexpr bool stable_text;    a key's text() stays valid after the next event
 //   bool next(); bool fatal() const;      the next event; false once broken or at the end
 //   Event type() const; Place here() const; Location location(Place) const;
 //   std::string_view text() const;        the scalar's text (or its printed form)
@@ -18,6 +19,7 @@
 //   Value value() const;                  the scalar's value
 //   bool reference() const;               the scalar is a reference to a behavior parameter
 //   void skip();                          past the node the current event starts, to its last event
+//   std::size_t size() const;             how many entries the node it starts has, when known (else 0)
 //   static const char* shape(Event); std::string found() const;   for messages
 //   Diagnostic diagnostic(std::string code, std::string message, Place where) const;   an error there
 //   std::vector<Diagnostic>& diagnostics();   where errors go
@@ -72,30 +74,52 @@ enum KeyFor : unsigned {
   for_container = for_machine | for_concurrency,
 };
 
+enum class Key : std::uint8_t {
+  name,
+  implementation,
+  container,
+  behavior,
+  parameters,
+  outcomes,
+  input_keys,
+  output_keys,
+  userdata,
+  initial,
+  states,
+  conditions,
+  transitions,
+  autonomy,
+  remapping,
+  rate,
+  position,
+  layout
+};
+
 struct StateKey {
   std::string_view name;
   unsigned applies;
+  Key key;
 };
 
 inline constexpr std::array state_keys{
-    StateKey{"name", for_child},
-    StateKey{"implementation", for_leaf},
-    StateKey{"container", for_container | for_root},
-    StateKey{"behavior", for_behavior},
-    StateKey{"parameters", for_leaf | for_behavior},
-    StateKey{"outcomes", for_container},
-    StateKey{"input_keys", for_container},
-    StateKey{"output_keys", for_container},
-    StateKey{"userdata", for_container},
-    StateKey{"initial", for_machine | for_root},
-    StateKey{"states", for_container | for_root},
-    StateKey{"conditions", for_concurrency | for_root},
-    StateKey{"transitions", for_child},
-    StateKey{"autonomy", for_child},
-    StateKey{"remapping", for_child},
-    StateKey{"rate", for_leaf},
-    StateKey{"position", for_child},
-    StateKey{"layout", for_container | for_root},
+    StateKey{"name", for_child, Key::name},
+    StateKey{"implementation", for_leaf, Key::implementation},
+    StateKey{"container", for_container | for_root, Key::container},
+    StateKey{"behavior", for_behavior, Key::behavior},
+    StateKey{"parameters", for_leaf | for_behavior, Key::parameters},
+    StateKey{"outcomes", for_container, Key::outcomes},
+    StateKey{"input_keys", for_container, Key::input_keys},
+    StateKey{"output_keys", for_container, Key::output_keys},
+    StateKey{"userdata", for_container, Key::userdata},
+    StateKey{"initial", for_machine | for_root, Key::initial},
+    StateKey{"states", for_container | for_root, Key::states},
+    StateKey{"conditions", for_concurrency | for_root, Key::conditions},
+    StateKey{"transitions", for_child, Key::transitions},
+    StateKey{"autonomy", for_child, Key::autonomy},
+    StateKey{"remapping", for_child, Key::remapping},
+    StateKey{"rate", for_leaf, Key::rate},
+    StateKey{"position", for_child, Key::position},
+    StateKey{"layout", for_container | for_root, Key::layout},
 };
 
 template <typename Source>
@@ -173,7 +197,8 @@ private:
         skip();
         continue;
       }
-      std::string key(src_.text());
+      // A key's text lives until the next event, unless the source keeps it (JSON).
+      const std::conditional_t<Source::stable_text, std::string_view, std::string> key(src_.text());
       const Place where = here();
       if (src_.reference()) {
         error("yaml-unsupported", std::string(Source::reference_syntax) + " applies to parameter values, not to keys",
@@ -181,15 +206,15 @@ private:
       }
       if constexpr (!Source::unique_keys) {
         if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
-          error("duplicate-key", "'" + key + "' appears twice in " + what.str() + ": keep one", where);
+          error("duplicate-key", "'" + std::string(key) + "' appears twice in " + what.str() + ": keep one", where);
           if (!next()) return;
           skip();
           continue;
         }
-        seen.push_back(key);
+        seen.emplace_back(key);
       }
       if (!next()) return;
-      on_key(key, where);
+      on_key(std::string_view(key), where);
     }
   }
 
@@ -202,7 +227,7 @@ private:
     }
   }
 
-  void unknown_key(const std::string& key, Place where, std::string_view in,
+  void unknown_key(std::string_view key, Place where, std::string_view in,
                    std::initializer_list<std::string_view> known) {
     error("unknown-key", unknown_key_message(key, in, known), where);
     skip();
@@ -236,6 +261,7 @@ private:
   /// A list of names.
   std::vector<Name> names(std::string_view what) {
     std::vector<Name> out;
+    out.reserve(src_.size());
     sequence(what, [&] {
       const Place where = here();
       if (auto s = string({what, " items"})) out.push_back({std::move(*s), at(where)});
@@ -267,7 +293,7 @@ private:
       }
       case Event::mapping: {
         Value out = Value::object();
-        mapping(what, [&](const std::string& key, Place) { out[key] = value(what, depth + 1); });
+        mapping(what, [&](std::string_view key, Place) { out[std::string(key)] = value(what, depth + 1); });
         return out;
       }
       default: return nullptr;  // an alias, already reported
@@ -309,7 +335,7 @@ private:
     }
     first_diagnostic_ = src_.diagnostics().size();
     bool has_format = false, has_root = false;
-    mapping("the document", [&](const std::string& key, Place where) {
+    mapping("the document", [&](std::string_view key, Place where) {
       if (key == "format") {
         has_format = true;
         read_format(doc);
@@ -381,7 +407,7 @@ private:
     const Place start = here();
     p.where = at(start);
     bool has_type = false;
-    mapping("a behavior parameter", [&](const std::string& key, Place where) {
+    mapping("a behavior parameter", [&](std::string_view key, Place where) {
       if (key == "name") {
         if (auto s = string("the parameter name")) p.name = std::move(*s);
       } else if (key == "type") {
@@ -422,7 +448,7 @@ private:
   }
 
   void interface(Interface& itf) {
-    mapping("the interface", [&](const std::string& key, Place where) {
+    mapping("the interface", [&](std::string_view key, Place where) {
       if (key == "outcomes") {
         itf.outcomes = names("outcomes");
       } else if (key == "input_keys") {
@@ -437,8 +463,8 @@ private:
 
   std::vector<UserdataEntry> userdata(std::string_view what) {
     std::vector<UserdataEntry> out;
-    mapping(what, [&](const std::string& key, Place where) {
-      out.push_back({key, value({"the default of '", key, "'"}), at(where)});
+    mapping(what, [&](std::string_view key, Place where) {
+      out.push_back({std::string(key), value({"the default of '", key, "'"}), at(where)});
     });
     return out;
   }
@@ -446,7 +472,8 @@ private:
   template <typename Item, typename Make>
   std::vector<Item> string_map(std::string_view what, Make make) {
     std::vector<Item> out;
-    mapping(what, [&](const std::string& key, Place where) {
+    out.reserve(src_.size());
+    mapping(what, [&](std::string_view key, Place where) {
       if (auto s = string({what, " of '", key, "'"})) out.push_back(make(key, std::move(*s), at(where)));
     });
     return out;
@@ -454,7 +481,8 @@ private:
 
   std::vector<ParameterValue> parameter_values() {
     std::vector<ParameterValue> out;
-    mapping("parameters", [&](const std::string& key, Place where) {
+    out.reserve(src_.size());
+    mapping("parameters", [&](std::string_view key, Place where) {
       ParameterValue pv;
       pv.name = key;
       pv.where = at(where);
@@ -476,13 +504,15 @@ private:
 
   std::vector<AutonomyGuard> autonomy() {
     std::vector<AutonomyGuard> out;
-    mapping("autonomy", [&](const std::string& key, Place where) {
+    out.reserve(src_.size());
+    mapping("autonomy", [&](std::string_view key, Place where) {
       if (auto s = string({"the autonomy level of '", key, "'"})) {
         if (auto level = parse_autonomy(*s)) {
-          out.push_back({key, *level, at(where)});
+          out.push_back({std::string(key), *level, at(where)});
         } else {
           error("bad-value",
-                "the autonomy level '" + *s + "' of outcome '" + key + "' does not exist: use off, low, high or full",
+                "the autonomy level '" + *s + "' of outcome '" + std::string(key) +
+                    "' does not exist: use off, low, high or full",
                 here());
         }
       }
@@ -497,14 +527,14 @@ private:
       const Place start = here();
       c.where = at(start);
       bool has_outcome = false, has_when = false;
-      mapping("a concurrency condition", [&](const std::string& key, Place where) {
+      mapping("a concurrency condition", [&](std::string_view key, Place where) {
         if (key == "outcome") {
           has_outcome = true;
           if (auto s = string("the condition's outcome")) c.outcome = std::move(*s);
         } else if (key == "when") {
           has_when = true;
-          c.when = string_map<Transition>("when", [](const std::string& child, std::string outcome, Location w) {
-            return Transition{child, std::move(outcome), w};
+          c.when = string_map<Transition>("when", [](std::string_view child, std::string outcome, Location w) {
+            return Transition{std::string(child), std::move(outcome), w};
           });
         } else {
           unknown_key(key, where, "a concurrency condition", {"outcome", "when"});
@@ -523,16 +553,17 @@ private:
   }
 
   void layout(ContainerLayout& l) {
-    mapping("layout", [&](const std::string& key, Place where) {
+    mapping("layout", [&](std::string_view key, Place where) {
       if (key == "outcomes") {
-        mapping("layout outcomes", [&](const std::string& outcome, Place) {
-          if (auto p = position({"the position of outcome '", outcome, "'"})) l.outcomes.emplace_back(outcome, *p);
+        mapping("layout outcomes", [&](std::string_view outcome, Place) {
+          if (auto p = position({"the position of outcome '", outcome, "'"}))
+            l.outcomes.emplace_back(std::string(outcome), *p);
         });
       } else if (key == "notes") {
         sequence("notes", [&] {
           Note n;
           n.where = at(here());
-          mapping("a note", [&](const std::string& k, Place w) {
+          mapping("a note", [&](std::string_view k, Place w) {
             if (k == "text") {
               if (auto s = string("the note text")) n.text = std::move(*s);
             } else if (k == "position") {
@@ -567,7 +598,7 @@ private:
     std::size_t present_count = 0;
     int kinds = 0;
     bool has_container = false;
-    mapping(root ? "the root container" : "a state", [&](const std::string& key, Place where) {
+    mapping(root ? "the root container" : "a state", [&](std::string_view key, Place where) {
       const auto it =
           std::find_if(state_keys.begin(), state_keys.end(), [&](const StateKey& k) { return k.name == key; });
       if (it == state_keys.end()) {
@@ -579,65 +610,67 @@ private:
       }
       present_keys[present_count++] = {&*it, where};
       Container& c = s.container;
-      if (key == "name") {
-        if (auto v = string("the state name")) s.name = std::move(*v);
-      } else if (key == "implementation") {
-        ++kinds;
-        s.kind = StateKind::implementation;
-        if (auto v = string("the implementation")) s.implementation = std::move(*v);
-      } else if (key == "behavior") {
-        ++kinds;
-        s.kind = StateKind::behavior;
-        if (auto v = string("the embedded behavior's name")) s.implementation = std::move(*v);
-      } else if (key == "container") {
-        ++kinds;
-        has_container = true;
-        s.kind = StateKind::container;
-        if (auto v = string("the container kind")) {
-          if (auto k = parse_container_kind(*v)) {
-            c.kind = *k;
-          } else {
-            error("bad-value",
-                  "the container kind '" + *v + "' does not exist: use state_machine, concurrency or priority", here());
+      switch (it->key) {
+        case Key::name:
+          if (auto v = string("the state name")) s.name = std::move(*v);
+          break;
+        case Key::implementation:
+          ++kinds;
+          s.kind = StateKind::implementation;
+          if (auto v = string("the implementation")) s.implementation = std::move(*v);
+          break;
+        case Key::behavior:
+          ++kinds;
+          s.kind = StateKind::behavior;
+          if (auto v = string("the embedded behavior's name")) s.implementation = std::move(*v);
+          break;
+        case Key::container:
+          ++kinds;
+          has_container = true;
+          s.kind = StateKind::container;
+          if (auto v = string("the container kind")) {
+            if (auto k = parse_container_kind(*v)) {
+              c.kind = *k;
+            } else {
+              error("bad-value",
+                    "the container kind '" + *v + "' does not exist: use state_machine, concurrency or priority",
+                    here());
+            }
           }
+          break;
+        case Key::parameters: s.parameters = parameter_values(); break;
+        case Key::outcomes: c.outcomes = names("outcomes"); break;
+        case Key::input_keys: c.input_keys = names("input_keys"); break;
+        case Key::output_keys: c.output_keys = names("output_keys"); break;
+        case Key::userdata: c.userdata = userdata("userdata"); break;
+        case Key::initial: {
+          const Location w = at(here());
+          if (auto v = string("the initial state")) c.initial = {std::move(*v), w};
+          break;
         }
-      } else if (key == "parameters") {
-        s.parameters = parameter_values();
-      } else if (key == "outcomes") {
-        c.outcomes = names("outcomes");
-      } else if (key == "input_keys") {
-        c.input_keys = names("input_keys");
-      } else if (key == "output_keys") {
-        c.output_keys = names("output_keys");
-      } else if (key == "userdata") {
-        c.userdata = userdata("userdata");
-      } else if (key == "initial") {
-        const Location w = at(here());
-        if (auto v = string("the initial state")) c.initial = {std::move(*v), w};
-      } else if (key == "states") {
-        sequence("states", [&] {
-          c.states.emplace_back();
-          state(c.states.back(), for_child, depth + 1);
-        });
-      } else if (key == "conditions") {
-        c.conditions = conditions();
-      } else if (key == "layout") {
-        layout(c.layout);
-      } else if (key == "transitions") {
-        s.transitions =
-            string_map<Transition>("transitions", [](const std::string& outcome, std::string target, Location w) {
-              return Transition{outcome, std::move(target), w};
-            });
-      } else if (key == "remapping") {
-        s.remapping = string_map<KeyRemap>("remapping", [](const std::string& own, std::string to, Location w) {
-          return KeyRemap{own, std::move(to), w};
-        });
-      } else if (key == "autonomy") {
-        s.autonomy = autonomy();
-      } else if (key == "rate") {
-        s.rate_hz = number("rate");
-      } else if (key == "position") {
-        s.position = position("position");
+        case Key::states:
+          c.states.reserve(src_.size());
+          sequence("states", [&] {
+            c.states.emplace_back();
+            state(c.states.back(), for_child, depth + 1);
+          });
+          break;
+        case Key::conditions: c.conditions = conditions(); break;
+        case Key::layout: layout(c.layout); break;
+        case Key::transitions:
+          s.transitions =
+              string_map<Transition>("transitions", [](std::string_view outcome, std::string target, Location w) {
+                return Transition{std::string(outcome), std::move(target), w};
+              });
+          break;
+        case Key::remapping:
+          s.remapping = string_map<KeyRemap>("remapping", [](std::string_view own, std::string to, Location w) {
+            return KeyRemap{std::string(own), std::move(to), w};
+          });
+          break;
+        case Key::autonomy: s.autonomy = autonomy(); break;
+        case Key::rate: s.rate_hz = number("rate"); break;
+        case Key::position: s.position = position("position"); break;
       }
     });
     if (fatal()) return;

@@ -429,7 +429,8 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
     return refuse(session, start.id, e.what());
   }
   v.document = std::make_shared<const model::Document>(std::move(parsed.document));
-  keep_json(v, std::move(json));
+  keep_json(*json, *v.document);
+  v.json = std::move(json);
   BehaviorOptions options;
   options.inputs = pairs_of(start.inputs);
   options.autonomy = start.autonomy.value_or(Autonomy::high);
@@ -483,7 +484,7 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
   next.id = model::behavior_id_of(next.hash);
   next.parameters = running.parameters;
   next.document = std::make_shared<const model::Document>(std::move(parsed.document));
-  keep_json(next, std::move(json));
+  const auto document = next.document;
   auto preparation = prepare(next, {}, true);
   {
     const std::lock_guard lock(mutex_);
@@ -491,12 +492,20 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
     senders_[request.id] = session.id;
   }
   executive_.switch_to(std::move(preparation), request.id);
+  // While the worker checks and builds B', off the way to B' ticking: the JSON the next patch applies
+  // to. The version may be running already, or refused (then the JSON is not needed).
+  keep_json(*json, *document);
+  const std::lock_guard lock(mutex_);
+  if (const auto it = pending_.find(request.id); it != pending_.end()) {
+    it->second.json = std::move(json);
+  } else if (running_ && running_->document == document) {
+    running_->json = std::move(json);
+  }
 }
 
-void Onboard::keep_json(Version& version, std::shared_ptr<Value> json) {
+void Onboard::keep_json(Value& json, const model::Document& document) {
   // A patch made by diffing two versions' JSON (as stations do) gives exactly the new one's.
-  if (!model::is_json_of(*json, *version.document)) *json = model::to_json(*version.document);
-  version.json = std::move(json);
+  if (!model::is_json_of(json, document)) json = model::to_json(document);
 }
 
 }  // namespace tandem::onboard

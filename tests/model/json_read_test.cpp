@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "tandem/model/generate.hpp"
@@ -174,6 +175,12 @@ TEST(JsonReading, TheHashIsFnv1aOfTheSortedCompactJson) {
   d.root.states[0].transitions.push_back({"done", "group2", {}});  // a repeated key: the last one counts
   d.root.states[0].container.states[3].remapping.insert(d.root.states[0].container.states[3].remapping.begin(),
                                                         {"zeta", "z", {}});  // not in key order
+  // Numbers as dump() writes them: whole floats with ".0", exponents, what is not finite as null.
+  d.root.states[1].position = Position{1e300, -0.1};
+  d.root.states[2].position = Position{std::numeric_limits<double>::quiet_NaN(), 3.0};
+  d.userdata.push_back({"many", Value::array({1e-7, -12, 18446744073709551615ull, 2.5, true, nullptr}), {}});
+  d.userdata.push_back({"nested", Value{{"b", 1}, {"a", {{"$param", "x"}}}}, {}});
+  d.parameters[0].max = std::numeric_limits<double>::infinity();
   EXPECT_EQ(document_hash(d), fnv(to_json(d).dump()));
 }
 

@@ -75,8 +75,8 @@ private:
   void refuse(const link::SessionInfo& session, CommandId command, std::string reason);
   void accept(SessionId session, CommandId command);
   [[nodiscard]] engine::Preparation prepare(Version version, const BehaviorOptions& options, bool for_switch) const;
-  /// Sets version.json to `json` when it is the version's JSON, else to one made from the document.
-  static void keep_json(Version& version, std::shared_ptr<Value> json);
+  /// Makes `json` the document's JSON: kept when it is (the usual case), else made again.
+  static void keep_json(Value& json, const model::Document& document);
   void log(Severity severity, const std::string& message) const;
 
   Options options_;
