@@ -102,6 +102,12 @@ run_example collect_samples '5\n' collected --autonomy high
 run_example collect_samples '12\n\n\n' collected --autonomy low
 run_example watch_battery '\n' arrived --autonomy low
 run_example inspect_site '3\n' done --autonomy high
+# The paper's mission on the simulated site (docs/sim.md): on a quiet day it goes alone at full
+# autonomy; with the events of Fig. 5 and nobody to help it fails at CP 3.
+export TANDEM_SIM_SITE="$src/examples/sim/earthquake_site.yaml"
+run_example site_patrol '' done --autonomy full
+TANDEM_SIM_TIMELINE="$src/examples/sim/fig5_timeline.yaml" run_example site_patrol '' failed --autonomy full
+unset TANDEM_SIM_SITE
 
 # Any outcome the behavior declares is a successful run, the unhappy ones too.
 out=$(printf '0\n' | timeout 60 "$tandem" run "$src/examples/behaviors/collect_samples.yaml" --simulated-time 2>&1)

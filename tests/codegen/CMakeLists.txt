@@ -49,6 +49,11 @@ tandem_codegen_test_plugin(tandem-codegen-state-plugin rescue_states)
 file(GLOB CODEGEN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 tandem_test(tandem-codegen-tests SOURCES ${CODEGEN_TESTS} LIBS tandem_codegen tandem_states LABELS codegen)
 add_dependencies(tandem-codegen-tests ${TANDEM_CODEGEN_TEST_PLUGINS})
+# The examples use the simulated site's states too: its plugin is loaded when it is built.
+if(TARGET tandem_sim_states)
+  add_dependencies(tandem-codegen-tests tandem_sim_states)
+  target_compile_definitions(tandem-codegen-tests PRIVATE TANDEM_SIM_PLUGIN_DIR="${TANDEM_SIM_PLUGIN_DIR}")
+endif()
 target_compile_definitions(tandem-codegen-tests PRIVATE
   TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TANDEM_CODEGEN_PLUGIN_DIR="${TANDEM_CODEGEN_PLUGIN_DIR}"

@@ -159,8 +159,8 @@ TEST(CompiledLibrary, TheStationListsCompiledBehaviorsWithTheirModels) {
   EXPECT_TRUE(report.ok()) << report.summary();
   std::vector<std::string> names;
   for (const auto& b : listed) names.push_back(b.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"Collect Samples", "Hello World", "Inspect Site", "Patrol", "Values",
-                                             "Watch Battery"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"Collect Samples", "Hello World", "Inspect Site", "Patrol", "Site Patrol",
+                                             "Values", "Watch Battery"}));
   const auto& patrol = listed[3];
   EXPECT_EQ(patrol.file, plugin("patrol_v2"));
   EXPECT_EQ(*patrol.document, load(data_dir / "patrol_v2" / "patrol.yaml"));

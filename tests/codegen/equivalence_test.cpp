@@ -4,12 +4,14 @@
 // simulated clock.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <map>
 
 #include "support.hpp"
 #include "support/recorder.hpp"
 #include "tandem/codegen/compiled.hpp"
 #include "tandem/model/build.hpp"
+#include "tandem/model/plugin.hpp"
 #include "tandem/model/resolver.hpp"
 #include "tandem/states/generic.hpp"
 
@@ -117,6 +119,13 @@ struct Fixture {
   Fixture() {
     for (const auto& d : documents.load_directory(examples_dir)) ADD_FAILURE() << model::format(d);
     states::register_generic_states(generic);
+#ifdef TANDEM_SIM_PLUGIN_DIR
+    // The paper's mission uses the simulated site's states, on a site small enough for 80 s.
+    const auto report = model::load_plugins(generic, {TANDEM_SIM_PLUGIN_DIR});
+    EXPECT_TRUE(report.ok()) << report.summary();
+    ::setenv("TANDEM_SIM_SITE", TANDEM_SOURCE_DIR "/tests/sim/data/compact_site.yaml", 1);
+    ::unsetenv("TANDEM_SIM_TIMELINE");
+#endif
   }
 };
 
@@ -126,10 +135,9 @@ void expect_equivalent(const model::Document& document, const CompiledBehavior& 
   std::size_t finished = 0;
   for (const auto& s : scenarios()) {
     SCOPED_TRACE(s.name);
-    const auto interpreted = model::build_behavior(document, registry, resolver);
-    const auto built = build_behavior(compiled, registry, {.documents = resolver});
-    const auto a = run(*interpreted, s);
-    const auto b = run(*built, s);
+    // One run ends before the other starts: the simulated site's states share one world per process.
+    const auto a = run(*model::build_behavior(document, registry, resolver), s);
+    const auto b = run(*build_behavior(compiled, registry, {.documents = resolver}), s);
     EXPECT_EQ(a, b) << first_difference(a, b);
     EXPECT_GE(a.size(), 6u) << "the run did something";
     EXPECT_EQ(a.front(), "0ms #0 started");

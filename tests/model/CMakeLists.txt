@@ -9,4 +9,9 @@ if(MODEL_TESTS)
     target_compile_definitions(tandem-model-tests PRIVATE TANDEM_HAVE_GENERIC_STATES=1)
   endif()
 endif()
+# The examples use the simulated site's states too: its plugin is loaded when it is built.
+if(TARGET tandem-model-tests AND TARGET tandem_sim_states)
+  add_dependencies(tandem-model-tests tandem_sim_states)
+  target_compile_definitions(tandem-model-tests PRIVATE TANDEM_SIM_PLUGIN_DIR="${TANDEM_SIM_PLUGIN_DIR}")
+endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/plugin.cmake)  # plugins: test plugins, probe, package test

@@ -11,6 +11,7 @@
 #include "stand_ins.hpp"
 #include "tandem/model/build.hpp"
 #include "tandem/model/check.hpp"
+#include "tandem/model/plugin.hpp"
 #include "tandem/model/yaml.hpp"
 #if TANDEM_HAVE_GENERIC_STATES
 #include "tandem/states/generic.hpp"
@@ -23,6 +24,15 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path examples = fs::path(TANDEM_SOURCE_DIR) / "examples" / "behaviors";
+
+/// Adds the states of the plugins the examples use (the simulated site's, when it is built).
+StateRegistry with_plugins(StateRegistry registry) {
+#ifdef TANDEM_SIM_PLUGIN_DIR
+  const auto report = load_plugins(registry, {TANDEM_SIM_PLUGIN_DIR});
+  EXPECT_TRUE(report.ok()) << report.summary();
+#endif
+  return registry;
+}
 
 BehaviorSet load_examples() {
   BehaviorSet set;
@@ -65,12 +75,17 @@ TEST(Examples, TogetherTheyUseEveryContainerAndEveryGenericState) {
                                       "OperatorDecision",
                                       "Input",
                                       "SetUserdata"};
-  EXPECT_EQ(implementations, generic);
+  for (const auto& name : generic) EXPECT_EQ(implementations.count(name), 1u) << name << " is used by no example";
+  // The others come from plugins (the simulated site's states, for the paper's mission).
+  const StateRegistry plugins = with_plugins({});
+  for (const auto& name : implementations) {
+    EXPECT_TRUE(generic.count(name) == 1 || plugins.find(name)) << name << " is neither generic nor from a plugin";
+  }
 }
 
 TEST(Examples, EachChecksCleanAndBuildsWithTheStandIns) {
   const BehaviorSet set = load_examples();
-  const StateRegistry registry = fixtures::generic_stand_ins();
+  const StateRegistry registry = with_plugins(fixtures::generic_stand_ins());
   for (const auto& name : set.names()) {
     SCOPED_TRACE(name);
     const auto doc = set.find(name);
@@ -119,7 +134,7 @@ StateRegistry generic_states() {
 
 TEST(Examples, EachChecksCleanAndBuildsWithTheGenericStates) {
   const BehaviorSet set = load_examples();
-  const StateRegistry registry = generic_states();
+  const StateRegistry registry = with_plugins(generic_states());
   for (const auto& name : set.names()) {
     SCOPED_TRACE(name);
     const auto doc = set.find(name);
