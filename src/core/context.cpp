@@ -64,6 +64,17 @@ void Context::request_input(const Value& request) const {
   behavior_->emit(e);
 }
 
+void Context::publish(std::string_view topic, const Value& data) const {
+  Event e;
+  e.kind = EventKind::telemetry;
+  e.time = behavior_->now();
+  e.state = leaf_->id();
+  e.path = leaf_->path();
+  e.message = topic;
+  e.data = &data;
+  behavior_->emit(e);
+}
+
 std::optional<Value> Context::take_answer() const {
   return leaf_->take_answer();
 }

@@ -54,6 +54,7 @@ std::string_view to_string(EventKind kind) noexcept {
     case EventKind::feedback: return "feedback";
     case EventKind::log: return "log";
     case EventKind::input_requested: return "input_requested";
+    case EventKind::telemetry: return "telemetry";
   }
   return "log";
 }

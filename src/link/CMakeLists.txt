@@ -8,6 +8,7 @@ add_library(tandem_link
   codec.cpp
   dedup.cpp
   message.cpp
+  telemetry.cpp
   websocket.cpp
 )
 add_library(Tandem::link ALIAS tandem_link)

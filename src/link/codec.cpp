@@ -85,6 +85,7 @@ TANDEM_LINK_SCHEMA(AutonomyChanged, f("level", m.level);)
 TANDEM_LINK_SCHEMA(Snapshot,
     f("command", m.command); f("behavior", m.behavior); f("name", m.name); f("hash", m.hash);
     f("autonomy", m.autonomy); f("paused", m.paused); f("active", m.active); f("locked", m.locked);)
+TANDEM_LINK_SCHEMA(Telemetry, f("topic", m.topic); f("data", m.data);)
 
 // clang-format on
 #undef TANDEM_LINK_SCHEMA

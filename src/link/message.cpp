@@ -53,6 +53,7 @@ TANDEM_LINK_TAG(Paused, paused);
 TANDEM_LINK_TAG(Resumed, resumed);
 TANDEM_LINK_TAG(AutonomyChanged, autonomy_changed);
 TANDEM_LINK_TAG(Snapshot, snapshot);
+TANDEM_LINK_TAG(Telemetry, telemetry);
 #undef TANDEM_LINK_TAG
 
 template <class T>
@@ -119,6 +120,7 @@ constexpr std::array kNames{
     Names{MessageType::resumed, "resumed"},
     Names{MessageType::autonomy_changed, "autonomy_changed"},
     Names{MessageType::snapshot, "snapshot"},
+    Names{MessageType::telemetry, "telemetry"},
 };
 static_assert(kNames.size() == kAllTypes.size(), "every message type has a name");
 
@@ -308,6 +310,8 @@ std::optional<Message> message_of(const Event& event, BehaviorId behavior, std::
     case EventKind::log: return LogLine{event.severity, event.state, std::string(event.message)};
     case EventKind::input_requested:
       return InputRequest{event.state, event.data != nullptr ? *event.data : Value::object()};
+    case EventKind::telemetry:
+      return Telemetry{std::string(event.message), event.data != nullptr ? *event.data : Value()};
   }
   return std::nullopt;
 }

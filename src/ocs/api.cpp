@@ -152,6 +152,8 @@ void Station::Impl::on_http(HttpRequest request, Respond respond) {
       if (only({"GET"})) respond(HttpResponse::json(200, status()));
     } else if (path == "/api/mirror") {
       if (only({"GET"})) respond(HttpResponse::json(200, mirror_json()));
+    } else if (path == "/api/telemetry") {
+      if (only({"GET"})) respond(HttpResponse::json(200, telemetry_json()));
     } else if (path == "/api/structure") {
       if (!only({"GET"})) return;
       Value s;

@@ -50,6 +50,12 @@ Station::Impl::Impl(std::shared_ptr<const StateRegistry> registry, StationOption
   };
   ServerCallbacks callbacks;
   callbacks.on_message = [this](const link::SessionInfo& s, link::Message m) { on_client_message(s, std::move(m)); };
+  // A client that connects sees the site at once: the latest value of every telemetry topic.
+  callbacks.on_open = [this](const link::SessionInfo& s) {
+    const std::lock_guard lock(mutex_);
+    for (const auto& [topic, data] : telemetry_)
+      server_->send(s.id, Outgoing{link::Telemetry{topic, data}, std::nullopt});
+  };
   callbacks.on_http = [this](HttpRequest request, Respond respond) { on_http(std::move(request), std::move(respond)); };
   callbacks.on_log = [this](Severity s, const std::string& text) { log(s, text); };
   server_ = std::make_unique<StationServer>(std::move(server), std::move(callbacks));
@@ -253,6 +259,11 @@ void Station::Impl::on_robot_message(link::Message message) {
     return true;
   };
   if (std::holds_alternative<link::CommandFeedback>(message)) return;  // the commands' handlers take them
+  if (auto* t = std::get_if<link::Telemetry>(&message)) {
+    telemetry_[t->topic] = t->data;
+    server_->broadcast(Outgoing{std::move(message), std::nullopt});
+    return;
+  }
   if (auto* s = std::get_if<link::Structure>(&message)) {
     const bool own = own_.count(s->command) > 0;
     if (own || (mirror_.running() && s->behavior == mirror_.behavior() && !mirror_.knows_structure())) {
@@ -529,6 +540,13 @@ Value Station::Impl::status() const {
           {"states", registry_->size()},
           {"mirror", std::move(mirror)},
           {"dropped", dropped_}};
+}
+
+Value Station::Impl::telemetry_json() const {
+  const std::lock_guard lock(mutex_);
+  Value j = Value::object();
+  for (const auto& [topic, data] : telemetry_) j[topic] = data;
+  return j;
 }
 
 Value Station::Impl::mirror_json() const {

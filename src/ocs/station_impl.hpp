@@ -29,6 +29,7 @@ public:
   [[nodiscard]] std::uint16_t port() const noexcept { return port_; }
   [[nodiscard]] Value status() const;
   [[nodiscard]] Value mirror_json() const;
+  [[nodiscard]] Value telemetry_json() const;
   [[nodiscard]] bool connected() const;
   [[nodiscard]] bool in_sync() const;
 
@@ -138,8 +139,9 @@ private:
   int connections_ = 0;
   int restarts_ = 0;
   std::string last_link_event_;
-  std::string refused_;        ///< why the robot refused the station's token, for good
-  std::uint64_t dropped_ = 0;  ///< test hook: messages dropped
+  std::string refused_;                     ///< why the robot refused the station's token, for good
+  std::map<std::string, Value> telemetry_;  ///< the latest value of every telemetry topic
+  std::uint64_t dropped_ = 0;               ///< test hook: messages dropped
 
   std::uint16_t port_ = 0;
   std::unique_ptr<StationServer> server_;

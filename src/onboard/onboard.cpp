@@ -1,8 +1,11 @@
 #include "tandem/onboard/onboard.hpp"
 
+#include <condition_variable>
 #include <iostream>
+#include <thread>
 
 #include "tandem/codegen/compiled.hpp"
+#include "tandem/link/telemetry.hpp"
 #include "tandem/model/build.hpp"
 #include "tandem/model/check.hpp"
 #include "tandem/model/diagnostic.hpp"
@@ -124,6 +127,70 @@ private:
   std::map<std::filesystem::path, std::filesystem::file_time_type> seen_;
 };
 
+/// Telemetry from the tick thread to the link, each topic at most once per period and always its
+/// latest value (link::TelemetryCoalescer), on a thread of its own so that a value that has to wait
+/// goes out when its period is over even if nothing else happens. New sessions get the latest value
+/// of every topic at once.
+class Onboard::TelemetrySender {
+public:
+  explicit TelemetrySender(std::chrono::milliseconds period) : coalescer_(period), thread_([this] { loop(); }) {}
+  TelemetrySender(const TelemetrySender&) = delete;
+  TelemetrySender& operator=(const TelemetrySender&) = delete;
+  ~TelemetrySender() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+  /// Where telemetry goes from now on (nullptr: nowhere, before the server stops).
+  void attach(link::WebSocketServer* server) {
+    const std::lock_guard lock(mutex_);
+    server_ = server;
+  }
+
+  void offer(link::Telemetry t) {
+    const std::lock_guard lock(mutex_);
+    latest_[t.topic] = t.data;
+    if (auto now = coalescer_.offer(std::move(t), link::TelemetryCoalescer::Clock::now())) {
+      if (server_) server_->broadcast(std::move(*now));
+    } else {
+      wake_.notify_all();
+    }
+  }
+
+  void replay(SessionId session) {
+    const std::lock_guard lock(mutex_);
+    if (!server_) return;
+    for (const auto& [topic, data] : latest_) server_->send(session, link::Telemetry{topic, data});
+  }
+
+private:
+  void loop() {
+    std::unique_lock lock(mutex_);
+    while (!stopping_) {
+      for (auto& t : coalescer_.due(link::TelemetryCoalescer::Clock::now())) {
+        if (server_) server_->broadcast(std::move(t));
+      }
+      if (const auto next = coalescer_.next_due()) {
+        wake_.wait_until(lock, *next);
+      } else {
+        wake_.wait(lock);
+      }
+    }
+  }
+
+  link::WebSocketServer* server_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  link::TelemetryCoalescer coalescer_;
+  std::map<std::string, Value> latest_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
 /// Everything the executive reports, turned into link messages (on the tick thread).
 class Onboard::Relay final : public engine::Listener {
 public:
@@ -136,6 +203,9 @@ public:
       case EventKind::behavior_finished:
       case EventKind::behavior_failed:
       case EventKind::behavior_preempted: return;
+      case EventKind::telemetry:
+        if (o_.telemetry_ && e.data) o_.telemetry_->offer({std::string(e.message), *e.data});
+        return;
       default: break;
     }
     auto message = link::message_of(e);
@@ -198,7 +268,8 @@ Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Op
     : options_(std::move(options)),
       registry_(std::move(registry)),
       executive_(clock, options_.engine),
-      relay_(std::make_unique<Relay>(*this)) {
+      relay_(std::make_unique<Relay>(*this)),
+      telemetry_(std::make_unique<TelemetrySender>(options_.telemetry_period)) {
   for (const auto& dir : options_.library) {
     for (const auto& d : library_.load_directory(dir)) log(d.severity, model::format(d));
   }
@@ -217,6 +288,7 @@ Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Op
   // open the link is alive, however quiet the operator; observers command nothing and do not count.
   // The callbacks run on the server's one io thread, in order.
   callbacks.on_open = [this](const link::SessionInfo& s) {
+    telemetry_->replay(s.id);
     if (s.role >= link::Role::operator_ && operators_++ == 0) executive_.set_operator_connected(true);
   };
   callbacks.on_close = [this](const link::SessionInfo& s, const std::string&) {
@@ -225,12 +297,14 @@ Onboard::Onboard(Clock& clock, std::shared_ptr<const StateRegistry> registry, Op
   callbacks.on_message = [this](const link::SessionInfo& s, link::Message m) { on_message(s, std::move(m)); };
   callbacks.on_log = [this](Severity severity, const std::string& text) { log(severity, text); };
   server_ = std::make_unique<link::WebSocketServer>(options_.server, std::move(callbacks));
+  telemetry_->attach(server_.get());
 }
 
 Onboard::~Onboard() {
   // The tick thread sends through the server: it ends before the server does.
   executive_.stop();
   executive_.join();
+  telemetry_->attach(nullptr);
   if (server_) server_->stop();
 }
 

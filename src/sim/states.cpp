@@ -60,7 +60,20 @@ public:
     if (!world_) throw RuntimeError(ctx.path(), "the simulated site was not started (on_start did not run)");
     world_->advance(std::chrono::duration<double>(ctx.now() - origin_).count());
     for (const auto& news : world_->take_news()) ctx.log(Severity::warning, news);
+    show(ctx);
     return *world_;
+  }
+
+  /// Publishes what changed: the site (walkways, checkpoints) and the robot (docs/sim.md).
+  void show(Context& ctx) {
+    if (world_->site_revision() != site_shown_) {
+      site_shown_ = world_->site_revision();
+      ctx.publish("sim/site", world_->site_json());
+    }
+    if (world_->robot_revision() != robot_shown_) {
+      robot_shown_ = world_->robot_revision();
+      ctx.publish("sim/robot", world_->robot_json());
+    }
   }
 
 private:
@@ -79,6 +92,7 @@ public:
 
 protected:
   static World& world(Context& ctx) { return Sim::instance().world(ctx); }
+  static void show(Context& ctx) { Sim::instance().show(ctx); }
 };
 
 ParameterSpec checkpoint_parameter() {
@@ -322,6 +336,7 @@ public:
     const double reading = ctx.input<double>("reading");
     const bool shut = above_ ? reading > limit_ : reading < limit_;
     w.report(checkpoint_, CheckpointStatus::measured, reading, shut);
+    show(ctx);
     ctx.set("shut_down", shut);
     ctx.log(shut ? Severity::warning : Severity::info,
             checkpoint_ + " measured: " + number_text(reading) + (cp.unit.empty() ? "" : " " + cp.unit) + ", " +
@@ -350,6 +365,7 @@ public:
     World& w = world(ctx);
     (void)checkpoint_of(ctx, w, checkpoint_);
     w.report(checkpoint_, CheckpointStatus::skipped);
+    show(ctx);
     ctx.log(Severity::warning, checkpoint_ + " skipped" + (reason_.empty() ? "" : ": " + reason_));
     return ctx.outcome("done");
   }

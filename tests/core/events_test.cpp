@@ -179,7 +179,8 @@ TEST(Events, KindsSeveritiesAndStatusesHaveNames) {
                                                              {EventKind::autonomy_changed, "autonomy_changed"},
                                                              {EventKind::feedback, "feedback"},
                                                              {EventKind::log, "log"},
-                                                             {EventKind::input_requested, "input_requested"}};
+                                                             {EventKind::input_requested, "input_requested"},
+                                                             {EventKind::telemetry, "telemetry"}};
   for (const auto& [kind, name] : kinds) EXPECT_EQ(to_string(kind), name);
   EXPECT_EQ(to_string(Severity::debug), "debug");
   EXPECT_EQ(to_string(Severity::error), "error");

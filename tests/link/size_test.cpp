@@ -126,6 +126,7 @@ TEST(Bandwidth, TheTableOfTheProtocolDocument) {
       {Resumed{}, 2},
       {AutonomyChanged{Autonomy::full}, 3},
       {Snapshot{id, kWorstId, "", "", Autonomy::full, false, {}, {}}, 22},
+      {Telemetry{"", nullptr}, 4},  // 2 + text + value
   };
   std::set<MessageType> covered;
   for (const auto& row : table) {

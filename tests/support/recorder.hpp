@@ -54,6 +54,7 @@ inline std::string describe(const Recorded& e) {
              (e.accepted || e.message.empty() ? "" : ": " + e.message);
     case EventKind::log: return "log " + std::string(to_string(e.severity)) + " " + e.path + ": " + e.message;
     case EventKind::input_requested: return "input " + e.path + (e.data ? " " + e.data->dump() : "");
+    case EventKind::telemetry: return "telemetry " + e.message + (e.data ? " " + e.data->dump() : "");
   }
   return "?";
 }

@@ -48,6 +48,7 @@ enum class EventKind : std::uint8_t {
   feedback,         ///< command: the command's id; accepted; message: the reason when refused
   log,              ///< severity, message
   input_requested,  ///< an input state asks the operator for data; data: the request
+  telemetry,        ///< a state published the latest value of a topic; message: the topic, data: the value
 };
 [[nodiscard]] std::string_view to_string(EventKind kind) noexcept;
 

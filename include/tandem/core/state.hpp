@@ -61,6 +61,11 @@ public:
 
   void log(Severity severity, std::string_view message) const;
 
+  /// Publishes the latest value of a telemetry topic ("sim/robot"): what the robot's capabilities
+  /// want operators to see besides the behavior. Observers decide what goes on the link and how
+  /// often (the onboard sends each topic at most at its telemetry rate, always the latest value).
+  void publish(std::string_view topic, const Value& data) const;
+
   /// Asks the operator for data (an input state). The answer arrives through `take_answer()`.
   void request_input(const Value& request) const;
   /// The operator's answer to the last request, once; nullopt while none has arrived.

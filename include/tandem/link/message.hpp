@@ -318,6 +318,14 @@ struct AutonomyChanged {
   Autonomy level = Autonomy::off;
   friend bool operator==(const AutonomyChanged&, const AutonomyChanged&) = default;
 };
+/// The latest value of a telemetry topic (a state published it): what the robot's capabilities
+/// show operators besides the behavior ("sim/robot": where the robot is). Sent at most at the
+/// robot's telemetry rate per topic, always the latest value; a station keeps the latest of each.
+struct Telemetry {
+  std::string topic;
+  Value data;
+  friend bool operator==(const Telemetry&, const Telemetry&) = default;
+};
 /// The answer to attach and sync: enough for a mirror that has the document to rebuild its state.
 struct Snapshot {
   CommandId command = 0;
@@ -339,7 +347,7 @@ using Message =
                  AnswerInput, Attach, Sync, StructureRequest, UserdataRequest, Switch,  // operator -> robot
                  Welcome, Refusal, Status, Heartbeat, Transition, Entered, OutcomeRequest, RequestWithdrawn,
                  OutcomeHeld, CommandFeedback, LogLine, InputRequest, Structure, UserdataValue, Locked, Unlocked,
-                 Paused, Resumed, AutonomyChanged, Snapshot>;  // robot -> operator
+                 Paused, Resumed, AutonomyChanged, Snapshot, Telemetry>;  // robot -> operator
 
 /// The type tag of each message on the wire (MessagePack: element 0; JSON: "type" by name).
 /// Operator -> robot below 32, robot -> operator from 32; all fit MessagePack's one-byte integers.
@@ -382,6 +390,7 @@ enum class MessageType : std::uint8_t {
   resumed = 49,
   autonomy_changed = 50,
   snapshot = 51,
+  telemetry = 52,
 };
 
 /// Every message type, in tag order.

@@ -8,6 +8,7 @@
 // Compiled behaviors (behavior plugins, docs/codegen.md) join the library with the models they
 // embed: a version whose hash is a compiled behavior's model runs compiled, any other interpreted.
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -34,6 +35,9 @@ struct Options {
   /// and again when a version is prepared and a plugin file appeared or changed since).
   std::vector<std::filesystem::path> behavior_path{};
   engine::Options engine{};
+  /// The shortest time between two telemetry messages of one topic: states publish as often as they
+  /// like, the link carries each topic's latest value at most this often (zero: every value).
+  std::chrono::milliseconds telemetry_period{500};
   /// Where the onboard's own messages go (start-up, refused handshakes, link loss); stderr if empty.
   std::function<void(Severity, const std::string&)> log{};
 };
@@ -68,6 +72,7 @@ private:
   };
   class Relay;
   class Compiled;
+  class TelemetrySender;
 
   void on_message(const link::SessionInfo& session, link::Message message);
   void on_start(const link::SessionInfo& session, const link::Start& start);
@@ -84,6 +89,7 @@ private:
   engine::Executive executive_;
   std::unique_ptr<Relay> relay_;
   std::shared_ptr<Compiled> compiled_;  ///< shared with preparations on the worker thread
+  std::unique_ptr<TelemetrySender> telemetry_;
 
   mutable std::mutex mutex_;
   model::BehaviorSet library_;                 ///< deployed documents, plus versions started since

@@ -55,6 +55,7 @@ inline std::vector<Message> samples() {
       Resumed{},
       AutonomyChanged{Autonomy::low},
       Snapshot{21, 5, "patrol", "sha256:abcd", Autonomy::high, true, {1, 2, 0xffffffffu}, {2}},
+      Telemetry{"sim/robot", Value{{"time", 12.5}, {"x", 3.2}, {"at", nullptr}, {"path", {"n3", "n4"}}}},
   };
 }
 
