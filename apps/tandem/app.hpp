@@ -37,5 +37,6 @@ void add_op(CLI::App& app, Shared& shared);
 void add_ocs(CLI::App& app, Shared& shared);
 void add_codegen(CLI::App& app, Shared& shared);
 void add_test_command(CLI::App& app, Shared& shared);
+void add_demo(CLI::App& app, Shared& shared);
 
 }  // namespace tandem::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   tandem::app::add_ocs(app, shared);
   tandem::app::add_codegen(app, shared);
   tandem::app::add_test_command(app, shared);
+  tandem::app::add_demo(app, shared);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 
 #include "app.hpp"
 #include "tandem/codegen/compiled.hpp"
+#include "tandem/core/scaled_clock.hpp"
 #include "tandem/link/auth.hpp"
 #include "tandem/onboard/onboard.hpp"
 
@@ -26,6 +27,7 @@ struct OnboardArgs {
   double link_timeout = 10;
   std::string on_link_loss = "keep";
   bool simulated = false;
+  double time_scale = 0;
 };
 
 int run_onboard(const OnboardArgs& args, const Shared& shared) {
@@ -73,7 +75,10 @@ int run_onboard(const OnboardArgs& args, const Shared& shared) {
 
   SteadyClock steady;
   SimulatedClock simulated;
-  Clock& clock = args.simulated ? static_cast<Clock&>(simulated) : static_cast<Clock&>(steady);
+  ScaledClock scaled(args.time_scale);
+  Clock& clock = args.simulated        ? static_cast<Clock&>(simulated)
+                 : args.time_scale > 0 ? static_cast<Clock&>(scaled)
+                                       : static_cast<Clock&>(steady);
   const auto registry = load_library(shared);
   std::unique_ptr<onboard::Onboard> robot;
   try {
@@ -122,7 +127,12 @@ void add_onboard(CLI::App& app, Shared& shared) {
   cmd->add_option("--port-file", args->port_file, "Write the port listened on to this file");
   cmd->add_option("--link-timeout", args->link_timeout, "Seconds without any operator before the link-loss policy");
   cmd->add_option("--on-link-loss", args->on_link_loss, "keep the autonomy level, or drop to off, low or high");
-  cmd->add_flag("--simulated-time", args->simulated, "Run on simulated time (for simulations and tests)");
+  auto* simulated =
+      cmd->add_flag("--simulated-time", args->simulated, "Run on simulated time (for simulations and tests)");
+  cmd->add_option("--time-scale", args->time_scale,
+                  "Run the behaviors' clock this many times faster than real time (simulations, demos)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(simulated);
   cmd->callback([args, &shared] { shared.exit_code = run_onboard(*args, shared); });
 }
 

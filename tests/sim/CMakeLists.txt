@@ -10,3 +10,9 @@ target_compile_definitions(tandem-sim-tests PRIVATE
   TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TANDEM_SIM_PLUGIN_DIR="${TANDEM_SIM_PLUGIN_DIR}")
 
+# tandem demo as processes: the paper's Fig. 5 over the real link, without the operator, another site.
+if(TARGET tandem)
+  add_test(NAME sim.demo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh $<TARGET_FILE:tandem>
+                                 ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sim.demo PROPERTIES LABELS sim TIMEOUT 900)
+endif()
