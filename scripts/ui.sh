@@ -4,8 +4,8 @@
 #        was installed from another lock file, type-checks, and builds ui/dist/ (tandem ocs --ui)
 # test   builds, runs the Vitest unit tests, then the end-to-end tests: headless Chromium
 #        (/usr/bin/chromium, or $CHROMIUM) against a real `tandem onboard` and `tandem ocs`
-#        (build/bin/tandem, or $TANDEM_BIN). Screenshots go to build/ui-artifacts/ (or
-#        $TANDEM_UI_ARTIFACTS), failures' screenshots too.
+#        (build/bin/tandem, or $TANDEM_BIN), and Fig. 5 (as fig5 below). Screenshots go to
+#        build/ui-artifacts/ (or $TANDEM_UI_ARTIFACTS), failures' screenshots too.
 # fig5   builds, then plays the paper's Fig. 5 through the browser against `tandem demo` (the
 #        simulated site), prints the operator's actions per step, keeps screenshots of the site view.
 set -euo pipefail
@@ -63,14 +63,19 @@ test_ui() {
   (cd ui && npx --no-install vitest run --reporter=dot)
   echo "ui.sh: end-to-end tests (headless Chromium, $TANDEM_BIN)"
   (cd ui && npx --no-install vitest run --config vitest.e2e.config.ts)
+  play_fig5
   echo "ui.sh: screenshots in $TANDEM_UI_ARTIFACTS"
+}
+
+play_fig5() {
+  echo "ui.sh: Fig. 5 through the browser against tandem demo ($TANDEM_BIN)"
+  (cd ui && npx --no-install vitest run --config vitest.demo.config.ts)
 }
 
 fig5() {
   build
   browser_env
-  echo "ui.sh: Fig. 5 through the browser against tandem demo ($TANDEM_BIN)"
-  (cd ui && npx --no-install vitest run --config vitest.demo.config.ts)
+  play_fig5
   echo "ui.sh: screenshots in $TANDEM_UI_ARTIFACTS (fig5-*.png)"
 }
 

@@ -48,6 +48,7 @@ constexpr KindName kind_names[] = {
     {"feedback", EventKind::feedback},
     {"log", EventKind::log},
     {"input", EventKind::input_requested},
+    {"telemetry", EventKind::telemetry},
 };
 
 std::optional<EventKind> parse_kind(std::string_view name) {
@@ -59,7 +60,7 @@ std::optional<EventKind> parse_kind(std::string_view name) {
 
 constexpr const char* kind_list =
     "started, finished, failed, preempted, entered, exited, requested, withdrawn, held, paused, resumed, locked, "
-    "unlocked, autonomy, feedback, log, input";
+    "unlocked, autonomy, feedback, log, input, telemetry";
 
 std::optional<Severity> parse_severity(std::string_view text) {
   for (const auto s : {Severity::debug, Severity::info, Severity::warning, Severity::error}) {
@@ -188,6 +189,8 @@ public:
             if (auto s = string(item, "a library directory")) t.library.push_back(resolve_against(file_, *s));
           }
         }
+      } else if (e.key == "environment") {
+        t.environment = environment(v);
       } else if (e.key == "substitutes") {
         if (expect_list(v, "substitutes")) {
           for (const auto& item : v.items) t.substitutes.push_back(substitute(item));
@@ -202,7 +205,7 @@ public:
       } else {
         unknown_key(e, "a test file",
                     {"format", "name", "description", "run", "parameters", "inputs", "autonomy", "time_limit",
-                     "library", "substitutes", "operator", "expect"});
+                     "library", "environment", "substitutes", "operator", "expect"});
       }
     }
     if (!has_format) {
@@ -303,6 +306,33 @@ private:
     std::vector<Assignment> out;
     if (!expect_mapping(v, what)) return out;
     for (const auto& e : v.entries) out.push_back({e.key, e.value.value(), e.where});
+    return out;
+  }
+
+  /// `NAME: TEXT` or `NAME: {file: PATH}` (the path taken from the test file's directory, so that
+  /// the test runs from anywhere).
+  std::vector<EnvironmentVariable> environment(const YamlNode& v) {
+    std::vector<EnvironmentVariable> out;
+    if (!expect_mapping(v, "environment")) return out;
+    for (const auto& e : v.entries) {
+      if (e.key.empty() || e.key.find('=') != std::string::npos) {
+        error("bad-value", "'" + clip(e.key, 40) + "' is not an environment variable's name", e.where);
+        continue;
+      }
+      const YamlNode& value = e.value;
+      if (value.is_mapping()) {
+        if (value.entries.size() != 1 || value.entries.front().key != "file") {
+          error("wrong-type", "environment: " + e.key + " must be a text or {file: PATH}, not " + value.shape(),
+                value.where);
+          continue;
+        }
+        if (auto f = nonempty(value.entries.front().value, "environment: " + e.key + ": file")) {
+          out.push_back({e.key, resolve_against(file_, *f).string(), e.where});
+        }
+      } else if (auto text = string(value, "environment: " + e.key)) {
+        out.push_back({e.key, std::move(*text), e.where});
+      }
+    }
     return out;
   }
 
@@ -864,6 +894,10 @@ std::optional<EventPattern> parse_event_pattern(std::string_view text, std::stri
       }
       break;
     }
+    case EventKind::telemetry:
+      if (too_many(2, "telemetry [TOPIC]")) return std::nullopt;
+      if (w.size() > 1) p.message = std::string(w[1]);
+      break;
   }
   return p;
 }

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "substitute.hpp"
 #include "tandem/core/builder.hpp"
@@ -110,6 +112,33 @@ private:
   std::vector<EventRecord>& events_;
 };
 
+/// The test's environment variables, set for as long as it runs; the old values come back after.
+class ScopedEnvironment {
+public:
+  explicit ScopedEnvironment(const std::vector<EnvironmentVariable>& variables) {
+    for (const auto& v : variables) {
+      const char* old = std::getenv(v.name.c_str());
+      saved_.push_back({v.name, old ? std::optional<std::string>(old) : std::nullopt});
+      ::setenv(v.name.c_str(), v.value.c_str(), 1);
+    }
+  }
+  ~ScopedEnvironment() {
+    // In reverse, so that a name set twice gets its first old value back.
+    for (auto it = saved_.rbegin(); it != saved_.rend(); ++it) {
+      if (it->second) {
+        ::setenv(it->first.c_str(), it->second->c_str(), 1);
+      } else {
+        ::unsetenv(it->first.c_str());
+      }
+    }
+  }
+  ScopedEnvironment(const ScopedEnvironment&) = delete;
+  ScopedEnvironment& operator=(const ScopedEnvironment&) = delete;
+
+private:
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
+};
+
 /// What a step's command was answered.
 struct Answer {
   bool accepted = false;
@@ -126,6 +155,7 @@ public:
   }
 
   TestResult run() {
+    const ScopedEnvironment environment(test_.environment);
     if (prepare()) {
       execute();
       evaluate();
@@ -824,6 +854,9 @@ EventRecord record_event(const Event& e) {
     case EventKind::log: r.line = "log " + std::string(to_string(e.severity)) + " " + r.path + ": " + r.message; break;
     case EventKind::input_requested:
       r.line = "input " + r.path + (r.data ? " " + clip(r.data->dump(), 120) : "");
+      break;
+    case EventKind::telemetry:
+      r.line = "telemetry " + r.message + (r.data ? " " + clip(r.data->dump(), 120) : "");
       break;
   }
   return r;

@@ -181,6 +181,25 @@ expect: {outcome: ok}
   EXPECT_EQ(t.inputs[7].value, Value("yes"));  // YAML 1.2: not a boolean
 }
 
+TEST(TestFileFormat, EnvironmentTextsAndFilesFromTheTestFilesDirectory) {
+  const TestFile t = parsed(R"(format: 1
+run: {state: Wait}
+environment:
+  ROBOT_NAME: scout
+  EMPTY: ""
+  SITE: {file: ../sites/quiet.yaml}
+expect: {outcome: done}
+)",
+                            "/missions/tests/site.test.yaml");
+  ASSERT_EQ(t.environment.size(), 3u);
+  EXPECT_EQ(t.environment[0].name, "ROBOT_NAME");
+  EXPECT_EQ(t.environment[0].value, "scout");
+  EXPECT_EQ(t.environment[0].where.line, 4);
+  EXPECT_EQ(t.environment[1].value, "");
+  EXPECT_EQ(t.environment[2].name, "SITE");
+  EXPECT_EQ(t.environment[2].value, "/missions/sites/quiet.yaml");
+}
+
 TEST(EventPatterns, LineFormOfEveryKind) {
   struct Case {
     const char* text;
@@ -228,6 +247,11 @@ TEST(EventPatterns, LineFormOfEveryKind) {
   EXPECT_EQ(anywhere->message, "Battery low");
   EXPECT_EQ(parse_event_pattern("autonomy full", error)->level, Autonomy::full);
   EXPECT_EQ(parse_event_pattern("feedback lock refused", error)->accepted, false);
+  const auto telemetry = parse_event_pattern("telemetry sim/robot", error);
+  ASSERT_TRUE(telemetry.has_value()) << error;
+  EXPECT_EQ(telemetry->kind, EventKind::telemetry);
+  EXPECT_EQ(telemetry->message, "sim/robot");
+  EXPECT_FALSE(parse_event_pattern("telemetry sim/robot now", error).has_value());
 }
 
 TEST(EventPatterns, BadLinesSayWhatIsWrong) {
@@ -291,6 +315,26 @@ expect:
       "say how the run ends",
   };
   EXPECT_EQ(p, expected);
+}
+
+TEST(BadTestFiles, EnvironmentIsNamesWithTextsOrFiles) {
+  EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nenvironment: [SITE]\nexpect: {outcome: done}\n"),
+            std::vector<std::string>{"3:14: wrong-type: environment must be a mapping, not a list"});
+  EXPECT_EQ(problems(R"(format: 1
+run: {state: Wait}
+environment:
+  SITE: {path: site.yaml}
+  "A=B": x
+  LIST: [1, 2]
+  FILE: {file: ""}
+expect: {outcome: done}
+)"),
+            (std::vector<std::string>{
+                "4:9: wrong-type: environment: SITE must be a text or {file: PATH}, not a mapping",
+                "5:4: bad-value: 'A=B' is not an environment variable's name",
+                "6:9: wrong-type: environment: LIST must be a text, not a list",
+                "7:17: bad-value: environment: FILE: file must not be empty",
+            }));
 }
 
 TEST(BadTestFiles, FormatRunAndExpectAreRequired) {
@@ -387,7 +431,7 @@ TEST(BadTestFiles, AnEventLineWithAColonIsAMappingToYaml) {
   EXPECT_EQ(problems("format: 1\nrun: {state: Wait}\nexpect:\n  outcome: done\n  events: [{event: jumped}]\n"),
             (std::vector<std::string>{"5:20: bad-value: the event 'jumped' does not exist: use started, finished, "
                                       "failed, preempted, entered, exited, requested, withdrawn, held, paused, "
-                                      "resumed, locked, unlocked, autonomy, feedback, log, input"}));
+                                      "resumed, locked, unlocked, autonomy, feedback, log, input, telemetry"}));
 }
 
 TEST(BadTestFiles, UnreadableFilesAndInvalidText) {

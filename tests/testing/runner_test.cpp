@@ -547,6 +547,58 @@ expect: {status: running}
   EXPECT_TRUE(r.events.empty());
 }
 
+/// Writes the environment variable its parameter names to its output key, as a state that reads its
+/// configuration from the environment does when it starts.
+class ReadEnvironment final : public State {
+public:
+  explicit ReadEnvironment(const Parameters& p) : name_(p.get<std::string>("name")) {}
+  static StateSpec spec() {
+    return {.description = "writes an environment variable to 'value'",
+            .outcomes = {"done"},
+            .output_keys = {{"value", "the variable's value, or null"}},
+            .parameters = {{.name = "name", .type = ParamType::text, .doc = "the variable"}}};
+  }
+  Outcome execute(Context& ctx) override {
+    const char* v = std::getenv(name_.c_str());
+    ctx.set("value", v ? Value(v) : Value());
+    return ctx.outcome("done");
+  }
+
+private:
+  std::string name_;
+};
+
+TEST(Environment, IsSetWhileTheTestRunsAndPutBackAfter) {
+  StateRegistry registry;
+  registry.add<ReadEnvironment>("ReadEnvironment");
+  const Scratch dir;
+  const auto test = [&](const std::string& value) {
+    const TestParse p = load_test(dir.write("env.test.yaml", R"(format: 1
+run: {state: ReadEnvironment}
+parameters: {name: TANDEM_TEST_VARIABLE}
+environment:
+  TANDEM_TEST_VARIABLE: )" + value + R"(
+expect:
+  outcome: done
+  outputs: {value: )" + (value.front() == '{' ? (dir.path() / "site.yaml").string() : value) +
+                                                                 R"(}
+)"));
+    EXPECT_TRUE(p.ok()) << (p.diagnostics.empty() ? "" : model::format(p.diagnostics[0]));
+    return run_test(p.test, registry);
+  };
+  ::unsetenv("TANDEM_TEST_VARIABLE");
+  const TestResult set = test("from-the-test");
+  EXPECT_TRUE(set.passed()) << format_result(set);
+  EXPECT_EQ(std::getenv("TANDEM_TEST_VARIABLE"), nullptr);
+
+  ::setenv("TANDEM_TEST_VARIABLE", "from-outside", 1);
+  const TestResult file = test("{file: site.yaml}");
+  EXPECT_TRUE(file.passed()) << format_result(file);
+  ASSERT_NE(std::getenv("TANDEM_TEST_VARIABLE"), nullptr);
+  EXPECT_STREQ(std::getenv("TANDEM_TEST_VARIABLE"), "from-outside");
+  ::unsetenv("TANDEM_TEST_VARIABLE");
+}
+
 TEST(Reports, JUnitXmlCountsAndEscapes) {
   TestResult passed;
   passed.name = "ok";

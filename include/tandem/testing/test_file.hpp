@@ -161,6 +161,14 @@ struct Expectation {
   Location status_where{};
 };
 
+/// An environment variable set while the test runs, for states that read their configuration
+/// from the environment (a simulated site, a device address); the old value comes back after.
+struct EnvironmentVariable {
+  std::string name;
+  std::string value;  ///< as written, or a `file:` path resolved against the test file's directory
+  Location where{};
+};
+
 /// One test file.
 struct TestFile {
   int format = current_test_format;
@@ -174,6 +182,7 @@ struct TestFile {
   Duration time_limit = default_time_limit;
   /// Directories of behavior documents for embedded behaviors, besides the behavior's own.
   std::vector<std::filesystem::path> library;
+  std::vector<EnvironmentVariable> environment;
   std::vector<Substitute> substitutes;
   std::vector<OperatorStep> script;
   Expectation expect;
