@@ -1,11 +1,13 @@
 // Benchmark (not a test): the editor's canvas on a generated behavior of 500 states (or
 // --states N), in headless Chromium: the automatic layout (elkjs, in its web worker), the first
 // render until every node is drawn and measured, and one edit (a rename) until it is drawn again.
-// Each run loads the page afresh; prints every run and the medians. Target: layout + render <= 1 s.
+// Each run loads the page afresh; prints every run, the medians and the load average (the machine
+// is shared: the figures mean little without it). Target: layout + render <= 1 s.
 //
 //   npm run build && node bench/render.mjs [--states 500] [--runs 7]
 
 import { createServer } from 'node:http';
+import { loadavg } from 'node:os';
 import { readFile } from 'node:fs/promises';
 import { extname, join, normalize } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -41,6 +43,8 @@ const browser = await chromium.launch({
   headless: true,
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
+const load = () => loadavg().map((l) => l.toFixed(2)).join(' ');
+const loadBefore = load();
 const results = [];
 try {
   for (let i = 0; i < runs; i++) {
@@ -61,4 +65,5 @@ const median = (xs) => {
 };
 const m = (k) => median(results.map((r) => r[k]));
 const total = median(results.map((r) => r.layoutMs + r.renderMs));
-console.log(`\n${states} states, ${runs} runs, medians: layout ${m('layoutMs').toFixed(0)} ms, render ${m('renderMs').toFixed(0)} ms, layout + render ${total.toFixed(0)} ms (target <= 1000), edit ${m('editMs').toFixed(0)} ms`);
+console.log(`\nload average before ${loadBefore}, after ${load()}`);
+console.log(`${states} states, ${runs} runs, medians: layout ${m('layoutMs').toFixed(0)} ms, render ${m('renderMs').toFixed(0)} ms, layout + render ${total.toFixed(0)} ms (target <= 1000), edit ${m('editMs').toFixed(0)} ms`);

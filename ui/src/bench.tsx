@@ -1,18 +1,17 @@
-// The editor's canvas on a generated behavior of ?states=N states (bench/render.mjs loads it):
-// times the automatic layout (elkjs in its web worker), the first render until React Flow has
-// drawn and measured every node, and one edit of the document until it is drawn again.
-// The results go to window.benchResult.
+// The editor's canvas on a generated behavior of ?states=N states (bench/render.mjs loads it),
+// through the editor's own path: the canvas gets a document without positions, lays it out
+// (elkjs in its web worker, or the quick layout for large containers) and draws it. Times the
+// layout, the first render until React Flow has drawn and measured every node it shows, and one
+// edit (a rename) until the renamed state is drawn and measured. The results go to window.benchResult.
 
-import { StrictMode, useEffect, useMemo, useRef, useState } from 'react';
+import { StrictMode, useCallback, useEffect, useMemo, useRef, useState } from 'react';
 import { createRoot } from 'react-dom/client';
-import { ReactFlowProvider, useNodesInitialized } from '@xyflow/react';
+import { ReactFlowProvider, useNodesInitialized, useReactFlow } from '@xyflow/react';
 import '@xyflow/react/dist/style.css';
 import './ui/styles.css';
 import { Canvas } from './ui/canvas/Canvas';
 import { generateDocument } from './model/generate';
-import { buildGraph } from './model/graph';
-import { layoutGraph } from './model/layout';
-import { renameState, setPositions } from './model/document';
+import { renameState } from './model/document';
 import type { Resolver } from './model/interface';
 import type { BehaviorDocument, StateLibrary } from './model/types';
 import library from '../test/fixtures/states.json';
@@ -22,50 +21,52 @@ installLayoutWorker();
 const states = Number(new URLSearchParams(location.search).get('states') ?? 500);
 const resolver: Resolver = { library: library as StateLibrary, behaviors: new Map(), parameters: [] };
 const result: Record<string, number> = { states };
-(window as unknown as { benchResult?: Record<string, number> }).benchResult = undefined;
+const publish = () => ((window as unknown as { benchResult?: Record<string, number> }).benchResult = result);
 
 const frame = () => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
 
 function Bench() {
-  const [doc, setDoc] = useState<BehaviorDocument | undefined>();
-  const phase = useRef<'layout' | 'render' | 'edit' | 'done'>('layout');
+  const [doc, setDoc] = useState<BehaviorDocument>(() => generateDocument(states));
+  const phase = useRef<'render' | 'edit' | 'done'>('render');
+  const t0 = useMemo(() => performance.now(), []);
   const t = useRef(0);
+  const [rendered, setRendered] = useState(false);
   const initialized = useNodesInitialized();
+  const flow = useReactFlow();
   const selection = useMemo(() => [], []);
-
-  useEffect(() => {
-    void (async () => {
-      const generated = generateDocument(states);
-      const t0 = performance.now();
-      const g = buildGraph(generated, [], resolver);
-      const laid = await layoutGraph(g.nodes, g.edges);
-      result.layoutMs = performance.now() - t0;
-      phase.current = 'render';
-      t.current = performance.now();
-      setDoc(setPositions(generated, [], laid.positions));
-    })();
+  const onRendered = useCallback((info: { nodes: number; layoutMs: number }) => {
+    if (phase.current !== 'render') return;
+    result.layoutMs = info.layoutMs;
+    setRendered(true);
   }, []);
 
   useEffect(() => {
-    if (!doc || !initialized) return;
+    if (!rendered || !initialized) return;
     void (async () => {
       await frame();
       if (phase.current === 'render') {
-        result.renderMs = performance.now() - t.current;
+        result.renderMs = performance.now() - t0 - result.layoutMs;
         result.nodes = document.querySelectorAll('.react-flow__node').length;
         phase.current = 'edit';
         t.current = performance.now();
-        setDoc((d) => renameState(d!, [], 's0', 'start'));
-      } else if (phase.current === 'edit') {
-        result.editMs = performance.now() - t.current;
-        phase.current = 'done';
-        (window as unknown as { benchResult?: Record<string, number> }).benchResult = result;
+        setDoc((d) => renameState(d, [], 's0', 'start'));
       }
     })();
-  }, [doc, initialized]);
+  }, [rendered, initialized, t0]);
 
-  if (!doc) return <div>laying out {states} states…</div>;
-  return <Canvas document={doc} path={[]} resolver={resolver} selection={selection} mode="edit" fitRequest={1} />;
+  useEffect(() => {
+    if (phase.current !== 'edit' || doc.root.states[0].name !== 'start') return;
+    void (async () => {
+      // drawn and measured (React Flow then knows its handles), in view or not
+      while (!flow.getInternalNode('s:start')?.internals.handleBounds) await frame();
+      await frame();
+      result.editMs = performance.now() - t.current;
+      phase.current = 'done';
+      publish();
+    })();
+  }, [doc, flow]);
+
+  return <Canvas document={doc} path={[]} resolver={resolver} selection={selection} mode="edit" fitRequest={1} onRendered={onRendered} />;
 }
 
 createRoot(document.getElementById('root')!).render(

@@ -6,7 +6,7 @@
 
 import type { AutonomyLevel, BehaviorDocument, Diagnostic, Position, StateEntry } from './types';
 import { kindOf } from './types';
-import { container, pathOf, type ContainerPath } from './document';
+import { container, pathOf, splitPath, type ContainerPath } from './document';
 import { interfaceOf, type Resolver } from './interface';
 
 export const INITIAL_ID = '__initial';
@@ -106,18 +106,18 @@ export function buildGraph(
   const nodes: CanvasNode[] = [];
   const edges: CanvasEdge[] = [];
   let missing = false;
+  const names = new Set(v.states.map((s) => s.name));
   const byPath = new Map<string, Diagnostic[]>();
   for (const d of diagnostics) {
     if (!d.path) continue;
     // a diagnostic deeper inside a nested container marks the container's node too
-    for (const s of v.states) {
-      const p = pathOf(path, s.name);
-      if (d.path === p || d.path.startsWith(p + '/')) {
-        const list = byPath.get(p) ?? [];
-        list.push(d);
-        byPath.set(p, list);
-      }
-    }
+    const parts = splitPath(d.path);
+    const child = parts[path.length];
+    if (child === undefined || !names.has(child) || path.some((name, i) => parts[i] !== name)) continue;
+    const p = pathOf(path, child);
+    const list = byPath.get(p) ?? [];
+    list.push(d);
+    byPath.set(p, list);
   }
   const concurrency = v.kind === 'concurrency';
   v.states.forEach((s: StateEntry, i) => {
@@ -157,7 +157,7 @@ export function buildGraph(
     if (!concurrency) {
       for (const o of outcomes) {
         if (!o.target) continue;
-        const sibling = v.states.some((x) => x.name === o.target);
+        const sibling = names.has(o.target);
         const targetId = sibling ? 's:' + o.target : v.outcomes.includes(o.target) ? 'o:' + o.target : undefined;
         if (!targetId) continue;
         edges.push({
@@ -181,7 +181,7 @@ export function buildGraph(
   if (concurrency) {
     (v.body.conditions ?? []).forEach((c, ci) => {
       for (const [child, outcome] of Object.entries(c.when)) {
-        if (!v.states.some((s) => s.name === child) || !v.outcomes.includes(c.outcome)) continue;
+        if (!names.has(child) || !v.outcomes.includes(c.outcome)) continue;
         edges.push({
           id: `c:${ci}:${child}`,
           source: 's:' + child,
@@ -192,7 +192,7 @@ export function buildGraph(
         });
       }
     });
-  } else if (v.body.initial && v.states.some((s) => s.name === v.body.initial)) {
+  } else if (v.body.initial && names.has(v.body.initial)) {
     const init = nodes.find((n) => n.id === 's:' + v.body.initial)!;
     nodes.push({ id: INITIAL_ID, type: 'initial', position: { x: init.position.x + 10, y: init.position.y - 60 }, data: {} });
     edges.push({ id: 'initial', source: INITIAL_ID, target: init.id, targetHandle: 'in', data: { kind: 'initial' } });

@@ -1,11 +1,14 @@
 // Automatic layout of one container with elkjs (the layered algorithm, top to bottom): states in
 // layers along their transitions, each outcome a port on the bottom edge of its state so that
-// edges leave in the order the outcomes are drawn; container outcomes at the bottom.
+// edges leave in the order the outcomes are drawn; container outcomes at the bottom. Containers of
+// more than QUICK_LAYOUT_STATES states get the same drawing from quicklayout.ts, in milliseconds
+// where elkjs takes seconds (bench/render.mjs).
 
 import type { ElkExtendedEdge, ElkNode, ElkPort } from 'elkjs/lib/elk-api';
 import type { CanvasEdge, CanvasNode } from './graph';
 import { INITIAL_ID, outcomeSize, stateSize } from './graph';
 import type { Position } from './types';
+import { quickLayout } from './quicklayout';
 
 type Engine = { layout(graph: ElkNode): Promise<ElkNode> };
 let elk: Engine | undefined;
@@ -23,6 +26,25 @@ async function engine(): Promise<Engine> {
   return elk;
 }
 
+// Layouts by their input: the editor and runtime control draw the same containers, and a container
+// is laid out again each time it is opened.
+const layouts = new Map<string, Promise<ElkNode>>();
+const LAYOUTS_KEPT = 16;
+
+function cached(graph: ElkNode): Promise<ElkNode> {
+  const key = JSON.stringify(graph);
+  let out = layouts.get(key);
+  if (out) {
+    layouts.delete(key); // most recently used last
+  } else {
+    out = engine().then((e) => e.layout(graph));
+    out.catch(() => layouts.delete(key));
+    if (layouts.size >= LAYOUTS_KEPT) layouts.delete(layouts.keys().next().value!);
+  }
+  layouts.set(key, out);
+  return out;
+}
+
 export interface LayoutResult {
   /** node id -> top-left position */
   positions: Record<string, Position>;
@@ -36,10 +58,14 @@ export interface LayoutOptions {
   spacing?: number;
 }
 
+/** Containers with more states than this get the quick layout: elkjs takes seconds for them. */
+export const QUICK_LAYOUT_STATES = 120;
+
 export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions = {}): Promise<LayoutResult> {
   const spacing = options.spacing ?? 50;
   const children: ElkNode[] = [];
   const notes: CanvasNode[] = [];
+  let states = 0;
   for (const n of nodes) {
     if (n.type === 'note') {
       notes.push(n);
@@ -47,6 +73,7 @@ export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], opti
     }
     const measured = options.sizes?.[n.id];
     if (n.type === 'state') {
+      states++;
       const size = measured ?? stateSize(n.data.name, n.data.type, n.data.outcomes.map((o) => o.name));
       const ports: ElkPort[] = n.data.outcomes.map((o, i) => ({
         id: `${n.id}::${o.name}`,
@@ -71,28 +98,25 @@ export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], opti
     const target = e.target.startsWith('s:') ? `${e.target}::in` : e.target;
     elkEdges.push({ id: e.id, sources: [source], targets: [target] });
   }
-  // Large containers get fewer crossing-minimisation sweeps: the layout of 500 states stays within
-  // the editor's budget (bench/render.mjs). The canvas draws its own edges, so ELK's edge routes
-  // are not used and the cheapest routing does.
-  const large = children.length > 120;
   const graph: ElkNode = {
     id: 'root',
     layoutOptions: {
       'elk.algorithm': 'layered',
       'elk.direction': 'DOWN',
+      // the canvas draws its own edges: ELK's routes are not used and the cheapest routing does
       'elk.edgeRouting': 'POLYLINE',
       'elk.spacing.nodeNode': String(spacing),
       'elk.layered.spacing.nodeNodeBetweenLayers': String(spacing + 10),
       'elk.spacing.edgeNode': '20',
       'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
-      'elk.layered.thoroughness': large ? '1' : '7',
-      ...(large ? {} : { 'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES' }),
+      'elk.layered.thoroughness': '7',
+      'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES',
       'elk.separateConnectedComponents': 'true',
     },
     children,
     edges: elkEdges,
   };
-  const out = await (await engine()).layout(graph);
+  const out = states > QUICK_LAYOUT_STATES ? quickLayout(graph, spacing) : await cached(graph);
   const positions: Record<string, Position> = {};
   let width = 0;
   let height = 0;

@@ -24,7 +24,7 @@ import {
 } from '@xyflow/react';
 import { buildGraph, INITIAL_ID, type CanvasNode } from '../../model/graph';
 import { layoutGraph } from '../../model/layout';
-import type { ContainerPath } from '../../model/document';
+import { container, hasContainer, type ContainerPath } from '../../model/document';
 import type { Resolver } from '../../model/interface';
 import type { BehaviorDocument, Diagnostic, Position } from '../../model/types';
 import { CanvasContext, nodeTypes, type CanvasContextValue, type StateOverlay } from './nodes';
@@ -75,25 +75,30 @@ export function Canvas(props: CanvasProps) {
   handlers.current = props;
   const graph = useMemo(() => buildGraph(doc, path, resolver, diagnostics), [doc, path, resolver, diagnostics]);
   const key = path.join('/');
+  // where the document places the container's states and outcomes, by node id
+  const explicit = useMemo(() => explicitPositions(doc, path), [doc, path]);
   // positions computed for elements the document does not place (display only)
   const [auto, setAuto] = useState<{ key: string; positions: Record<string, Position> } | undefined>();
   const layoutMs = useRef(0);
   // Only states without a position call for a layout; a container outcome without one simply goes
-  // below the states.
-  const statesMissing = useMemo(
-    () => graph.nodes.some((n) => n.type === 'state' && !findEntryPosition(doc, path, n.id)),
-    [graph, doc, path],
+  // below the states. It runs when a container opens, and again when a state has neither kind of
+  // position (one renamed); the states stay where they are drawn meanwhile.
+  const statesMissing = useMemo(() => graph.nodes.some((n) => n.type === 'state' && !explicit.has(n.id)), [graph, explicit]);
+  const current = auto?.key === key ? auto.positions : undefined;
+  const unplaced = useMemo(
+    () => statesMissing && graph.nodes.some((n) => n.type === 'state' && !explicit.has(n.id) && !current?.[n.id]),
+    [statesMissing, graph, explicit, current],
   );
-  const needsLayout = statesMissing && auto?.key !== key;
-  const pending = useRef<string | undefined>(undefined);
+  const needsLayout = statesMissing && (!current || unplaced);
+  const laying = useRef<unknown>(undefined);
 
   useEffect(() => {
-    if (!needsLayout || pending.current === key) return;
-    pending.current = key;
+    if (!needsLayout || laying.current === graph) return;
+    laying.current = graph;
     const t0 = performance.now();
     void layoutGraph(graph.nodes, graph.edges).then((r) => {
+      if (laying.current !== graph) return; // the graph changed meanwhile: its own layout follows
       layoutMs.current = performance.now() - t0;
-      pending.current = undefined;
       setAuto({ key, positions: r.positions });
     });
   }, [needsLayout, key, graph]);
@@ -103,63 +108,65 @@ export function Canvas(props: CanvasProps) {
     let minX = Infinity;
     for (const n of graph.nodes) {
       if (n.type !== 'state') continue;
-      const p = findEntryPosition(doc, path, n.id) ?? (auto?.key === key ? auto.positions[n.id] : undefined) ?? [n.position.x, n.position.y];
+      const p = explicit.get(n.id) ?? current?.[n.id] ?? [n.position.x, n.position.y];
       maxY = Math.max(maxY, p[1]);
       minX = Math.min(minX, p[0]);
     }
     const row: Record<string, { x: number; y: number }> = {};
     graph.nodes.filter((n) => n.type === 'outcome').forEach((n, i) => (row[n.id] = { x: (Number.isFinite(minX) ? minX : 40) + i * 170, y: maxY + 150 }));
     return row;
-  }, [graph, doc, path, auto, key]);
+  }, [graph, explicit, current]);
 
   const placed = useCallback(
     (n: CanvasNode): { x: number; y: number } => {
-      const a = auto?.key === key && (statesMissing || n.type !== 'outcome') ? auto.positions[n.id] : undefined;
-      const explicit =
-        n.type === 'state'
-          ? findEntryPosition(doc, path, n.id)
-          : n.type === 'outcome'
-            ? findOutcomePosition(doc, path, n.id)
-            : n.type === 'note'
-              ? [n.position.x, n.position.y]
-              : undefined;
-      if (explicit) return { x: explicit[0], y: explicit[1] };
+      const a = statesMissing || n.type !== 'outcome' ? current?.[n.id] : undefined;
+      const p = n.type === 'state' || n.type === 'outcome' ? explicit.get(n.id) : n.type === 'note' ? [n.position.x, n.position.y] : undefined;
+      if (p) return { x: p[0], y: p[1] };
       if (a) return { x: a[0], y: a[1] };
       if (n.type === 'outcome') return bottomRow[n.id] ?? n.position;
       return n.position;
     },
-    [auto, key, doc, path, statesMissing, bottomRow],
+    [current, explicit, statesMissing, bottomRow],
   );
 
   const [nodes, setNodes] = useState<Node[]>([]);
   // by content: a parent may pass an equal array that is new with each of its renders
   const selectionKey = selection.join('\n');
   useEffect(() => {
+    // Nothing is drawn before the container's first layout is there: hundreds of states drawn in a
+    // heap, measured, then moved, would cost more than the layout.
+    if (needsLayout && !current) {
+      setNodes([]);
+      return;
+    }
     const sel = new Set(selectionKey ? selectionKey.split('\n') : []);
-    const next: Node[] = graph.nodes.map((n) => {
-      let position = placed(n);
-      if (n.type === 'initial') {
-        // the marker sits above the initial state, wherever that is
-        const target = graph.edges.find((e) => e.source === INITIAL_ID)?.target;
-        const tn = target ? graph.nodes.find((m) => m.id === target) : undefined;
-        if (tn) {
-          const p = placed(tn);
-          position = { x: p.x + 12, y: p.y - 56 };
+    const initialTarget = graph.edges.find((e) => e.source === INITIAL_ID)?.target;
+    setNodes((previous) => {
+      const before = new Map(previous.map((n) => [n.id, n]));
+      return graph.nodes.map((n) => {
+        let position = placed(n);
+        if (n.type === 'initial') {
+          // the marker sits above the initial state, wherever that is
+          const tn = initialTarget ? graph.nodes.find((m) => m.id === initialTarget) : undefined;
+          if (tn) {
+            const p = placed(tn);
+            position = { x: p.x + 12, y: p.y - 56 };
+          }
         }
-      }
-      return {
-        id: n.id,
-        type: n.type,
-        position,
-        data: n.data,
-        selected: sel.has(n.id),
-        draggable: mode === 'edit' && n.type !== 'initial',
-        deletable: mode === 'edit' && n.type !== 'initial' && n.type !== 'outcome',
-        connectable: mode === 'edit',
-      } as Node;
+        const next = {
+          id: n.id,
+          type: n.type,
+          position,
+          data: n.data,
+          selected: sel.has(n.id),
+          draggable: mode === 'edit' && n.type !== 'initial',
+          deletable: mode === 'edit' && n.type !== 'initial' && n.type !== 'outcome',
+          connectable: mode === 'edit',
+        } as Node;
+        return reuse(before.get(n.id), next);
+      });
     });
-    setNodes(next);
-  }, [graph, placed, selectionKey, mode]);
+  }, [graph, placed, selectionKey, mode, needsLayout, current]);
 
   const edges: Edge[] = useMemo(
     () =>
@@ -343,22 +350,43 @@ function pathJoin(path: ContainerPath, name: string) {
   return '/' + [...path, name].join('/');
 }
 
-function containerBody(doc: BehaviorDocument, path: ContainerPath) {
-  let states = doc.root.states;
-  let body: { layout?: BehaviorDocument['root']['layout']; states?: typeof states } = doc.root;
-  for (const name of path) {
-    const e = states?.find((s) => s.name === name);
-    if (!e) return undefined;
-    body = e;
-    states = e.states ?? [];
-  }
-  return body;
+/** The positions the document gives the container's states ("s:NAME") and outcomes ("o:NAME"). */
+function explicitPositions(doc: BehaviorDocument, path: ContainerPath): Map<string, Position> {
+  const positions = new Map<string, Position>();
+  if (!hasContainer(doc, path)) return positions;
+  const { states, body } = container(doc, path);
+  for (const s of states) if (s.position) positions.set('s:' + s.name, s.position);
+  for (const [o, p] of Object.entries(body.layout?.outcomes ?? {})) positions.set('o:' + o, p);
+  return positions;
 }
 
-function findEntryPosition(doc: BehaviorDocument, path: ContainerPath, id: string): Position | undefined {
-  return containerBody(doc, path)?.states?.find((s) => s.name === id.slice(2))?.position;
+/**
+ * The node drawn before when nothing about it changed, else the new one with the old one's data
+ * when that is equal and with its measured size: React Flow then neither draws nor measures again
+ * the hundreds of nodes an edit or a click does not touch.
+ */
+function reuse(old: Node | undefined, next: Node): Node {
+  if (!old || old.type !== next.type) return next;
+  const data = old.data === next.data || sameData(old.data, next.data) ? old.data : next.data;
+  if (
+    data === old.data &&
+    old.position.x === next.position.x &&
+    old.position.y === next.position.y &&
+    !!old.selected === !!next.selected &&
+    old.draggable === next.draggable &&
+    old.deletable === next.deletable &&
+    old.connectable === next.connectable
+  )
+    return old;
+  return data === old.data ? { ...next, data, measured: old.measured } : next;
 }
 
-function findOutcomePosition(doc: BehaviorDocument, path: ContainerPath, id: string): Position | undefined {
-  return containerBody(doc, path)?.layout?.outcomes?.[id.slice(2)];
+/** Equal plain data (what buildGraph makes: strings, numbers, booleans, arrays, objects). */
+function sameData(a: unknown, b: unknown): boolean {
+  if (a === b) return true;
+  if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null || Array.isArray(a) !== Array.isArray(b)) return false;
+  const ka = Object.keys(a);
+  const kb = Object.keys(b);
+  if (ka.length !== kb.length) return false;
+  return ka.every((k) => sameData((a as Record<string, unknown>)[k], (b as Record<string, unknown>)[k]));
 }
