@@ -96,6 +96,44 @@ export function outcomeSize(name: string): { width: number; height: number } {
   return { width: Math.round(Math.max(90, name.length * 8 + 36)), height: 36 };
 }
 
+/** A handle as React Flow takes it for a node it has not measured: its box, relative to the node. */
+export interface HandleEstimate {
+  id: string | null;
+  type: 'source' | 'target';
+  position: 'top' | 'bottom';
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/**
+ * A node's size and handles before the browser has drawn it (as the node components draw them: the
+ * target handle in the middle of the top edge, an outcome's on the bottom edge under its port): a
+ * large canvas draws only the nodes in view and needs the others' for the edges that leave the view.
+ */
+export function estimatedGeometry(n: CanvasNode): { width: number; height: number; handles: HandleEstimate[] } {
+  const target = (width: number): HandleEstimate => ({ id: 'in', type: 'target', position: 'top', x: width / 2 - 3, y: -3, width: 6, height: 6 });
+  if (n.type === 'state') {
+    const names = n.data.outcomes.map((o) => o.name);
+    const size = stateSize(n.data.name, n.data.type, names);
+    const ports = names.map((o) => o.length * 7 + 26);
+    let x = (size.width - ports.reduce((w, p) => w + p + 4, -4)) / 2;
+    const handles = [target(size.width)];
+    ports.forEach((w, i) => {
+      handles.push({ id: names[i], type: 'source', position: 'bottom', x: x + w / 2 - 5, y: size.height - 9, width: 10, height: 10 });
+      x += w + 4;
+    });
+    return { ...size, handles };
+  }
+  if (n.type === 'outcome') {
+    const size = outcomeSize(n.data.name);
+    return { ...size, handles: [target(size.width)] };
+  }
+  if (n.type === 'initial') return { width: 24, height: 24, handles: [{ id: null, type: 'source', position: 'bottom', x: 9, y: 21, width: 6, height: 6 }] };
+  return { width: n.data.size?.[0] ?? 160, height: n.data.size?.[1] ?? 60, handles: [] };
+}
+
 export function buildGraph(
   doc: BehaviorDocument,
   path: ContainerPath,

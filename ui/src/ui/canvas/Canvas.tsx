@@ -21,8 +21,9 @@ import {
   type Edge,
   type Node,
   type NodeChange,
+  type NodeHandle,
 } from '@xyflow/react';
-import { buildGraph, INITIAL_ID, type CanvasNode } from '../../model/graph';
+import { buildGraph, estimatedGeometry, INITIAL_ID, type CanvasNode } from '../../model/graph';
 import { layoutGraph } from '../../model/layout';
 import { container, hasContainer, type ContainerPath } from '../../model/document';
 import type { Resolver } from '../../model/interface';
@@ -33,6 +34,10 @@ import { CanvasContext, nodeTypes, type CanvasContextValue, type StateOverlay } 
 // store, and a new array each render would never settle.
 const DELETE_KEYS = ['Delete', 'Backspace'];
 const MULTI_SELECT_KEYS = ['Shift', 'Meta', 'Control'];
+
+const LARGE_CANVAS = 150;
+/** how much of a large container shows when it opens (flow units from its top) */
+const TOP_OF_LARGE = 900;
 
 const LEVEL_COLOR: Record<string, string> = { off: '#7b8594', low: '#2e7d32', high: '#e08a00', full: '#c62828' };
 
@@ -68,13 +73,17 @@ export interface CanvasProps {
 }
 
 export function Canvas(props: CanvasProps) {
-  const { document: doc, path, resolver, diagnostics, selection, mode } = props;
+  const { document: doc, resolver, diagnostics, selection, mode } = props;
+  const key = props.path.join('/');
+  // by content: a parent may pass an equal path that is new with each of its renders
+  const path = useMemo(() => props.path, [key]); // eslint-disable-line react-hooks/exhaustive-deps
   const flow = useReactFlow();
   // The handlers of the parent change identity with each of its renders; ReactFlow gets stable ones.
   const handlers = useRef(props);
   handlers.current = props;
   const graph = useMemo(() => buildGraph(doc, path, resolver, diagnostics), [doc, path, resolver, diagnostics]);
-  const key = path.join('/');
+  // a large container draws only what is in view, without the minimap
+  const large = graph.nodes.length > LARGE_CANVAS;
   // where the document places the container's states and outcomes, by node id
   const explicit = useMemo(() => explicitPositions(doc, path), [doc, path]);
   // positions computed for elements the document does not place (display only)
@@ -163,10 +172,16 @@ export function Canvas(props: CanvasProps) {
           deletable: mode === 'edit' && n.type !== 'initial' && n.type !== 'outcome',
           connectable: mode === 'edit',
         } as Node;
-        return reuse(before.get(n.id), next);
+        const old = before.get(n.id);
+        if (old || !large) return reuse(old, next);
+        // Not drawn yet: React Flow draws it only once it is in view, and until then takes the
+        // estimate (half a pixel off: measured sizes are whole, so the first measurement always
+        // replaces it, handles and all).
+        const g = estimatedGeometry(n);
+        return { ...next, measured: { width: g.width + 0.5, height: g.height + 0.5 }, handles: g.handles as NodeHandle[] };
       });
     });
-  }, [graph, placed, selectionKey, mode, needsLayout, current]);
+  }, [graph, placed, selectionKey, mode, needsLayout, current, large]);
 
   const edges: Edge[] = useMemo(
     () =>
@@ -194,19 +209,24 @@ export function Canvas(props: CanvasProps) {
     [graph, mode, props.overlay, path],
   );
 
-  // Fit the view when asked, when another container opens, and once the first layout is there.
+  // Fit the view when asked, when another container opens, and once the first layout is there. A
+  // large container opens at its top, readable, rather than all of it in specks.
   const fitted = useRef('');
   useEffect(() => {
     const stamp = `${key}#${props.fitRequest ?? 0}#${needsLayout ? 'wait' : 'ready'}`;
     if (needsLayout || fitted.current === stamp || nodes.length === 0) return;
+    const opened = fitted.current.split('#')[0] !== key || !fitted.current;
     fitted.current = stamp;
     const focus = props.focusNode ? 's:' + props.focusNode : undefined;
     requestAnimationFrame(() => {
       if (focus && nodes.some((n) => n.id === focus)) void flow.fitView({ nodes: [{ id: focus }], maxZoom: 1.2, duration: 200 });
-      else void flow.fitView({ padding: 0.15, maxZoom: 1.2 });
+      else if (large && opened) {
+        const top = Math.min(...nodes.map((n) => n.position.y));
+        void flow.fitView({ nodes: nodes.filter((n) => n.position.y < top + TOP_OF_LARGE), padding: 0.15, maxZoom: 1.2 });
+      } else void flow.fitView({ padding: 0.15, maxZoom: 1.2 });
       props.onRendered?.({ nodes: nodes.length, layoutMs: layoutMs.current });
     });
-  }, [key, props.fitRequest, needsLayout, nodes, flow, props.focusNode, props.onRendered]);
+  }, [key, props.fitRequest, needsLayout, nodes, flow, props.focusNode, props.onRendered, large]);
 
   // Bring a node into view when it is outside (a state just added below the others)
   const revealed = useRef(0);
@@ -252,7 +272,10 @@ export function Canvas(props: CanvasProps) {
   // former is reported up, so the two never chase each other.
   const onNodesChange = useCallback((changes: NodeChange[]) => {
     setNodes((ns) => {
-      const next = applyNodeChanges(changes, ns);
+      let next = applyNodeChanges(changes, ns);
+      // measured now: React Flow keeps the handles it found, not the estimated ones
+      const measured = new Set(changes.flatMap((c) => (c.type === 'dimensions' ? [c.id] : [])));
+      if (measured.size) next = next.map((n) => (n.handles && measured.has(n.id) ? { ...n, handles: undefined } : n));
       if (changes.some((c) => c.type === 'select')) {
         const ids = next.filter((n) => n.selected && n.id !== INITIAL_ID).map((n) => n.id);
         queueMicrotask(() => handlers.current.onSelect?.(ids));
@@ -295,7 +318,6 @@ export function Canvas(props: CanvasProps) {
     [mode, props.overlay, props.onPort, props.onNoteText, props.lockedPaths],
   );
 
-  const large = nodes.length > 150;
   return (
     <CanvasContext.Provider value={context}>
       <div
