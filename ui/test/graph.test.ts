@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { buildGraph, INITIAL_ID } from '../src/model/graph';
+import { buildGraph, estimatedGeometry, INITIAL_ID, stateSize } from '../src/model/graph';
 import { compatibleParameters, interfaceOf, namesOf, parametersOf } from '../src/model/interface';
-import { layoutGraph } from '../src/model/layout';
+import { layoutGraph, QUICK_LAYOUT_STATES } from '../src/model/layout';
 import { generateDocument } from '../src/model/generate';
 import { library, patrol, resolver } from './fixtures';
 
@@ -122,10 +122,52 @@ describe('layout', () => {
     const lowest = Math.max(...g.nodes.filter((n) => n.type === 'state').map((n) => r.positions[n.id][1]));
     expect(r.positions['o:aborted'][1]).toBeGreaterThan(lowest);
   });
-  it('lays out 500 states', async () => {
+  it('lays out 500 states quickly: layers down the chain, the outcome below, no two states on each other', async () => {
     const d = generateDocument(500);
     const g = buildGraph(d, [], resolver(d));
     const r = await layoutGraph(g.nodes, g.edges);
     expect(Object.keys(r.positions)).toHaveLength(g.nodes.length);
+    const y = (name: string) => r.positions['s:' + name][1];
+    // s9's 'false' leads back to s6: a loop, which does not pull s6 down
+    for (let i = 1; i < 500; i++) expect(y(`s${i}`)).toBeGreaterThan(y(`s${i - 1}`));
+    expect(r.positions[INITIAL_ID][1]).toBeLessThan(y('s0'));
+    expect(r.positions['o:finished'][1]).toBeGreaterThan(y('s499'));
+    const boxes = g.nodes.filter((n) => n.type === 'state').map((n) => ({ p: r.positions[n.id], ...stateSize(n.data.name, n.data.type, n.data.outcomes.map((o) => o.name)) }));
+    boxes.sort((a, b) => a.p[1] - b.p[1]);
+    for (let i = 0; i < boxes.length; i++)
+      for (let j = i + 1; j < boxes.length && boxes[j].p[1] < boxes[i].p[1] + boxes[i].height; j++)
+        expect(boxes[j].p[0] >= boxes[i].p[0] + boxes[i].width || boxes[i].p[0] >= boxes[j].p[0] + boxes[j].width).toBe(true);
   }, 120_000);
+  it('puts a branch of a large container side by side, in the order of the outcomes', async () => {
+    const d = generateDocument(QUICK_LAYOUT_STATES + 10);
+    const s9 = d.root.states[9];
+    s9.transitions = { true: 's10', false: 'other' };
+    d.root.states.push({ name: 'other', implementation: 'Log', transitions: { done: 's11' } });
+    const g = buildGraph(d, [], resolver(d));
+    const r = await layoutGraph(g.nodes, g.edges);
+    const [t, f] = [r.positions['s:s10'], r.positions['s:other']];
+    expect(t[1]).toBe(f[1]);
+    expect(t[0]).toBeLessThan(f[0]);
+    expect(r.positions['s:s11'][1]).toBeGreaterThan(t[1]);
+  });
+});
+
+describe('estimated geometry', () => {
+  it('puts the target handle on top and an outcome\'s under its port, in the order of the outcomes', () => {
+    const d = generateDocument(10);
+    const g = buildGraph(d, [], resolver(d));
+    const check = g.nodes.find((n) => n.id === 's:s9')!;
+    const e = estimatedGeometry(check);
+    expect(e.handles.map((h) => [h.id, h.type, h.position])).toEqual([
+      ['in', 'target', 'top'],
+      ['true', 'source', 'bottom'],
+      ['false', 'source', 'bottom'],
+    ]);
+    const [, t, f] = e.handles;
+    expect(t.x).toBeLessThan(f.x);
+    expect(t.x).toBeGreaterThan(0);
+    expect(f.x + f.width).toBeLessThan(e.width);
+    expect(t.y + t.height / 2).toBeCloseTo(e.height, -1);
+    expect(estimatedGeometry(g.nodes.find((n) => n.type === 'initial')!).handles).toHaveLength(1);
+  });
 });
