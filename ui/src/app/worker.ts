@@ -6,5 +6,24 @@ import { setLayoutEngine } from '../model/layout';
 
 export function installLayoutWorker() {
   if (typeof Worker === 'undefined') return;
-  setLayoutEngine(new ELK({ workerFactory: () => new Worker(workerUrl) }));
+  const elk = new ELK({ workerFactory: () => new Worker(workerUrl) });
+  setLayoutEngine(elk);
+  // A first layout at start-up, of two states: elkjs's code is compiled on its first run, which
+  // then does not hold up the first behavior opened.
+  const state = (id: string) => ({
+    id,
+    width: 150,
+    height: 78,
+    ports: [
+      { id: `${id}::done`, layoutOptions: { 'elk.port.side': 'SOUTH' } },
+      { id: `${id}::in`, layoutOptions: { 'elk.port.side': 'NORTH' } },
+    ],
+    layoutOptions: { 'elk.portConstraints': 'FIXED_ORDER' },
+  });
+  void elk.layout({
+    id: 'warm-up',
+    layoutOptions: { 'elk.algorithm': 'layered', 'elk.direction': 'DOWN', 'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES' },
+    children: [state('a'), state('b')],
+    edges: [{ id: 'e', sources: ['a::done'], targets: ['b::in'] }],
+  });
 }

@@ -183,31 +183,36 @@ export function Canvas(props: CanvasProps) {
     });
   }, [graph, placed, selectionKey, mode, needsLayout, current, large]);
 
-  const edges: Edge[] = useMemo(
-    () =>
-      graph.edges.map((e) => {
-        const color = e.data.kind === 'initial' ? '#1d2330' : e.data.autonomy ? LEVEL_COLOR[e.data.autonomy] : '#5d6778';
-        const sourcePath = e.source.startsWith('s:') ? pathJoin(path, e.source.slice(2)) : '';
-        const runOverlay = props.overlay?.[sourcePath];
-        const requested = runOverlay?.request === e.data.outcome && e.data.kind === 'transition';
-        return {
-          id: e.id,
-          source: e.source,
-          sourceHandle: e.sourceHandle ?? null,
-          target: e.target,
-          targetHandle: e.targetHandle ?? null,
-          data: e.data,
-          type: 'default',
-          animated: requested,
-          deletable: mode === 'edit',
-          reconnectable: mode === 'edit' && e.data.kind !== 'condition',
-          label: e.data.kind === 'condition' ? `#${(e.data.condition ?? 0) + 1}` : undefined,
-          style: { stroke: requested ? '#e08a00' : color, strokeWidth: requested ? 4 : e.data.autonomy ? 2.5 : 1.6, strokeDasharray: e.data.kind === 'condition' ? '6 4' : undefined },
-          markerEnd: { type: MarkerType.ArrowClosed, color: requested ? '#e08a00' : color },
-        } satisfies Edge;
-      }),
-    [graph, mode, props.overlay, path],
-  );
+  // edges kept between edits when unchanged, as the nodes are
+  const drawnEdges = useRef(new Map<string, Edge>());
+  const edges: Edge[] = useMemo(() => {
+    const before = drawnEdges.current;
+    const next = graph.edges.map((e): Edge => {
+      const color = e.data.kind === 'initial' ? '#1d2330' : e.data.autonomy ? LEVEL_COLOR[e.data.autonomy] : '#5d6778';
+      const sourcePath = e.source.startsWith('s:') ? pathJoin(path, e.source.slice(2)) : '';
+      const runOverlay = props.overlay?.[sourcePath];
+      const requested = runOverlay?.request === e.data.outcome && e.data.kind === 'transition';
+      const edge = {
+        id: e.id,
+        source: e.source,
+        sourceHandle: e.sourceHandle ?? null,
+        target: e.target,
+        targetHandle: e.targetHandle ?? null,
+        data: e.data,
+        type: 'default',
+        animated: requested,
+        deletable: mode === 'edit',
+        reconnectable: mode === 'edit' && e.data.kind !== 'condition',
+        label: e.data.kind === 'condition' ? `#${(e.data.condition ?? 0) + 1}` : undefined,
+        style: { stroke: requested ? '#e08a00' : color, strokeWidth: requested ? 4 : e.data.autonomy ? 2.5 : 1.6, strokeDasharray: e.data.kind === 'condition' ? '6 4' : undefined },
+        markerEnd: { type: MarkerType.ArrowClosed, color: requested ? '#e08a00' : color },
+      } satisfies Edge;
+      const old = before.get(edge.id);
+      return old && sameData(old, edge) ? old : edge;
+    });
+    drawnEdges.current = new Map(next.map((e) => [e.id, e]));
+    return next;
+  }, [graph, mode, props.overlay, path]);
 
   // Fit the view when asked, when another container opens, and once the first layout is there. A
   // large container opens at its top, readable, rather than all of it in specks.
