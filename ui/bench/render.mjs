@@ -1,6 +1,7 @@
 // Benchmark (not a test): the editor's canvas on a generated behavior of 500 states (or
-// --states N), in headless Chromium: the automatic layout (elkjs, in its web worker), the first
-// render until every node is drawn and measured, and one edit (a rename) until it is drawn again.
+// --states N), in headless Chromium, as the editor opens it (src/bench.tsx): the automatic layout
+// (the quick layout above 120 states, elkjs in its web worker below), the first render until the
+// nodes in view are drawn and measured, and one edit (a rename) until it is drawn again.
 // Each run loads the page afresh; prints every run, the medians and the load average (the machine
 // is shared: the figures mean little without it). Target: layout + render <= 1 s.
 //

@@ -21,6 +21,7 @@ installLayoutWorker();
 const states = Number(new URLSearchParams(location.search).get('states') ?? 500);
 const resolver: Resolver = { library: library as StateLibrary, behaviors: new Map(), parameters: [] };
 const result: Record<string, number> = { states };
+const ROOT: string[] = [];
 const publish = () => ((window as unknown as { benchResult?: Record<string, number> }).benchResult = result);
 
 const frame = () => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
@@ -66,7 +67,7 @@ function Bench() {
     })();
   }, [doc, flow]);
 
-  return <Canvas document={doc} path={[]} resolver={resolver} selection={selection} mode="edit" fitRequest={1} onRendered={onRendered} />;
+  return <Canvas document={doc} path={ROOT} resolver={resolver} selection={selection} mode="edit" fitRequest={1} onRendered={onRendered} />;
 }
 
 createRoot(document.getElementById('root')!).render(
