@@ -66,6 +66,8 @@ export interface EditorState {
   clipboard?: doc.Clipboard;
   /** bumps when the canvas should fit the view */
   fitRequest: number;
+  /** the last fit was asked for (Fit): all of a large container, not only its top */
+  fitAll?: boolean;
   /** a state to put in view and select after navigation */
   focusNode?: string;
   /** a node to scroll into view (a state just added) */
@@ -306,7 +308,8 @@ export class Session {
       diagnostics: [],
       checking: false,
       mode: 'library',
-      fitRequest: 1,
+      // a document opened in the editor already shown gets its view fitted too
+      fitRequest: (this.editor?.get().fitRequest ?? 0) + 1,
       saved: JSON.stringify(d),
       ...extra,
     };
@@ -367,11 +370,11 @@ export class Session {
 
   openContainer(path: doc.ContainerPath, focus?: string) {
     if (!doc.hasContainer(this.document, path)) return;
-    this.editor.set((e) => ({ ...e, path, selection: focus ? ['s:' + focus] : [], fitRequest: e.fitRequest + 1, focusNode: focus }));
+    this.editor.set((e) => ({ ...e, path, selection: focus ? ['s:' + focus] : [], fitRequest: e.fitRequest + 1, fitAll: false, focusNode: focus }));
   }
 
   fitView() {
-    this.editor.set((e) => ({ ...e, fitRequest: e.fitRequest + 1 }));
+    this.editor.set((e) => ({ ...e, fitRequest: e.fitRequest + 1, fitAll: true }));
   }
 
   /** Clicking a diagnostic: open the container of the state it names and select the state. */

@@ -37,7 +37,7 @@ const MULTI_SELECT_KEYS = ['Shift', 'Meta', 'Control'];
 
 const LARGE_CANVAS = 150;
 /** how much of a large container shows when it opens (flow units from its top) */
-const TOP_OF_LARGE = 900;
+const TOP_OF_LARGE = 700;
 
 const LEVEL_COLOR: Record<string, string> = { off: '#7b8594', low: '#2e7d32', high: '#e08a00', full: '#c62828' };
 
@@ -51,6 +51,8 @@ export interface CanvasProps {
   overlay?: Record<string, StateOverlay>;
   lockedPaths?: string[];
   fitRequest?: number;
+  /** the fit asked for shows all of a large container (else its top, readable) */
+  fitAll?: boolean;
   focusNode?: string;
   /** a node to bring into view (without zooming) when it is outside: a state just added */
   reveal?: { id: string; stamp: number };
@@ -215,23 +217,22 @@ export function Canvas(props: CanvasProps) {
   }, [graph, mode, props.overlay, path]);
 
   // Fit the view when asked, when another container opens, and once the first layout is there. A
-  // large container opens at its top, readable, rather than all of it in specks.
+  // large container shows its top, readable, rather than all of it in specks, unless all is asked for.
   const fitted = useRef('');
   useEffect(() => {
     const stamp = `${key}#${props.fitRequest ?? 0}#${needsLayout ? 'wait' : 'ready'}`;
     if (needsLayout || fitted.current === stamp || nodes.length === 0) return;
-    const opened = fitted.current.split('#')[0] !== key || !fitted.current;
     fitted.current = stamp;
     const focus = props.focusNode ? 's:' + props.focusNode : undefined;
     requestAnimationFrame(() => {
       if (focus && nodes.some((n) => n.id === focus)) void flow.fitView({ nodes: [{ id: focus }], maxZoom: 1.2, duration: 200 });
-      else if (large && opened) {
+      else if (large && !props.fitAll) {
         const top = Math.min(...nodes.map((n) => n.position.y));
         void flow.fitView({ nodes: nodes.filter((n) => n.position.y < top + TOP_OF_LARGE), padding: 0.15, maxZoom: 1.2 });
       } else void flow.fitView({ padding: 0.15, maxZoom: 1.2 });
       props.onRendered?.({ nodes: nodes.length, layoutMs: layoutMs.current });
     });
-  }, [key, props.fitRequest, needsLayout, nodes, flow, props.focusNode, props.onRendered, large]);
+  }, [key, props.fitRequest, props.fitAll, needsLayout, nodes, flow, props.focusNode, props.onRendered, large]);
 
   // Bring a node into view when it is outside (a state just added below the others)
   const revealed = useRef(0);

@@ -296,6 +296,7 @@ function EditorBody({ session }: { session: Session }) {
             mode="edit"
             lockedPaths={lockedPaths}
             fitRequest={e.fitRequest}
+            fitAll={e.fitAll}
             focusNode={e.focusNode}
             reveal={e.reveal}
             layoutRef={layoutRef}
