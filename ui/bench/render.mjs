@@ -5,7 +5,10 @@
 // Each run loads the page afresh; prints every run, the medians and the load average (the machine
 // is shared: the figures mean little without it). Target: layout + render <= 1 s.
 //
-//   npm run build && node bench/render.mjs [--states 500] [--runs 7]
+//   npm run build && node bench/render.mjs [--states 500] [--runs 7] [--warm]
+//
+// --warm opens the behavior once the layout worker has started up (its first layout run), as when
+// the editor opens a behavior a while after the page.
 
 import { createServer } from 'node:http';
 import { loadavg } from 'node:os';
@@ -21,6 +24,7 @@ const option = (name, fallback) => {
 };
 const states = option('--states', 500);
 const runs = option('--runs', 7);
+const warm = args.includes('--warm');
 const dist = fileURLToPath(new URL('../dist/', import.meta.url));
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.map': 'application/json' };
 
@@ -50,7 +54,7 @@ const results = [];
 try {
   for (let i = 0; i < runs; i++) {
     const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
-    await page.goto(`http://127.0.0.1:${port}/bench.html?states=${states}`);
+    await page.goto(`http://127.0.0.1:${port}/bench.html?states=${states}${warm ? '&warm=1' : ''}`);
     const r = await page.waitForFunction(() => window.benchResult, null, { timeout: 120_000, polling: 50 }).then((h) => h.jsonValue());
     results.push(r);
     console.log(`run ${i + 1}: layout ${r.layoutMs.toFixed(0)} ms, render ${r.renderMs.toFixed(0)} ms (${r.nodes} nodes), total ${(r.layoutMs + r.renderMs).toFixed(0)} ms, edit ${r.editMs.toFixed(0)} ms`);
@@ -67,4 +71,4 @@ const median = (xs) => {
 const m = (k) => median(results.map((r) => r[k]));
 const total = median(results.map((r) => r.layoutMs + r.renderMs));
 console.log(`\nload average before ${loadBefore}, after ${load()}`);
-console.log(`${states} states, ${runs} runs, medians: layout ${m('layoutMs').toFixed(0)} ms, render ${m('renderMs').toFixed(0)} ms, layout + render ${total.toFixed(0)} ms (target <= 1000), edit ${m('editMs').toFixed(0)} ms`);
+console.log(`${states} states${warm ? ' (layout worker started first)' : ''}, ${runs} runs, medians: layout ${m('layoutMs').toFixed(0)} ms, render ${m('renderMs').toFixed(0)} ms, layout + render ${total.toFixed(0)} ms (target <= 1000), edit ${m('editMs').toFixed(0)} ms`);

@@ -17,8 +17,11 @@ import type { BehaviorDocument, StateLibrary } from './model/types';
 import library from '../test/fixtures/states.json';
 import { installLayoutWorker } from './app/worker';
 
-installLayoutWorker();
-const states = Number(new URLSearchParams(location.search).get('states') ?? 500);
+const query = new URLSearchParams(location.search);
+const states = Number(query.get('states') ?? 500);
+// ?warm=1: the behavior opens once the layout worker has started up, as in the editor opened a
+// while after the page
+const started = installLayoutWorker();
 const resolver: Resolver = { library: library as StateLibrary, behaviors: new Map(), parameters: [] };
 const result: Record<string, number> = { states };
 const ROOT: string[] = [];
@@ -70,6 +73,7 @@ function Bench() {
   return <Canvas document={doc} path={ROOT} resolver={resolver} selection={selection} mode="edit" fitRequest={1} onRendered={onRendered} />;
 }
 
+if (query.get('warm')) await started;
 createRoot(document.getElementById('root')!).render(
   <StrictMode>
     <ReactFlowProvider>

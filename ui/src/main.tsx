@@ -6,7 +6,7 @@ import { Session } from './app/session';
 import { App } from './ui/App';
 import { installLayoutWorker } from './app/worker';
 
-installLayoutWorker();
+void installLayoutWorker();
 const session = new Session();
 session.restoreLogin();
 // For the end-to-end tests and the benchmark: the page's session, to look at (never to fake).
