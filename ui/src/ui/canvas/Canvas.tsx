@@ -5,8 +5,9 @@
 // In run mode the same graph shows the active states, requests and locks, and a click on an
 // outcome of an active state confirms or forces it.
 //
-// Elements without a position are laid out automatically (elkjs) for display only; the layout
-// button writes positions into the document (one undoable step).
+// Elements without a position are laid out automatically (model/layout.ts) for display only; the
+// layout button writes positions into the document (one undoable step). Nodes and edges that did
+// not change are handed to React Flow unchanged, and a large container draws only what is in view.
 
 import { useCallback, useEffect, useMemo, useRef, useState } from 'react';
 import {
