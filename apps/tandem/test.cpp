@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "app.hpp"
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/model/yaml.hpp"
 #include "tandem/testing/runner.hpp"
 #include "tandem/testing/test_file.hpp"
@@ -16,6 +17,7 @@ namespace {
 
 struct TestArgs {
   std::vector<std::string> paths;
+  std::vector<std::string> behavior_paths;
   std::string junit;
   bool events = false;
 };
@@ -38,9 +40,19 @@ int run_tests(const TestArgs& args, const Shared& shared) {
   }
 
   const auto registry = load_library(shared, true);
+  // Compiled behaviors for `run: compiled:`; their manual-section states join the library, so that
+  // documents using them are tested too (as `tandem codegen` checks them).
+  auto compiled = std::make_shared<codegen::CompiledLibrary>();
+  const codegen::BehaviorReport report = compiled->load(codegen::behavior_search_path(
+      std::vector<std::filesystem::path>(args.behavior_paths.begin(), args.behavior_paths.end())));
+  std::cerr << report.summary();
+  for (const auto& name : compiled->register_states(*registry)) {
+    std::cerr << "warning: state '" << name << "' of a behavior plugin is in the library already; that one is used\n";
+  }
+  const testing::RunOptions options{.compiled = compiled};
   for (const auto& file : found.files) {
     testing::TestParse parsed = testing::load_test(file);
-    results.push_back(parsed.ok() ? testing::run_test(parsed.test, *registry) : testing::invalid_test(parsed));
+    results.push_back(parsed.ok() ? testing::run_test(parsed.test, *registry, options) : testing::invalid_test(parsed));
   }
 
   std::size_t passed = 0, invalid = 0;
@@ -72,6 +84,9 @@ void add_test_command(CLI::App& app, Shared& shared) {
   auto args = std::make_shared<TestArgs>();
   auto* cmd = app.add_subcommand("test", "Run behavior tests (*.test.yaml) on simulated time");
   cmd->add_option("paths", args->paths, "Test files, or directories searched recursively for *.test.yaml")->required();
+  cmd->add_option("--behavior-path", args->behavior_paths,
+                  "Behavior plugin (compiled behaviors, for run: compiled:) or directory of them; also "
+                  "TANDEM_BEHAVIOR_PATH");
   cmd->add_option("--junit", args->junit, "Also write the results as JUnit XML to this file");
   cmd->add_flag("--events", args->events, "Print every event of every test that ran");
   cmd->footer(

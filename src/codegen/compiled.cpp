@@ -529,6 +529,7 @@ std::unique_ptr<Behavior> build_behavior(const CompiledBehavior& behavior, const
   try {
     Session session(library, options);
     auto root = session.compiled(behavior, options.build.parameters);
+    if (options.built) options.built(*root);
     BehaviorOptions bo;
     bo.name = behavior.name();
     bo.autonomy = options.build.autonomy;

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "substitute.hpp"
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/core/builder.hpp"
 #include "tandem/core/switch.hpp"
 #include "tandem/model/build.hpp"
@@ -182,17 +183,23 @@ private:
 
   bool prepare() {
     switch (test_.target.kind) {
-      case TargetKind::compiled:
-        error("not-supported",
-              "tests do not run behaviors compiled by code generation yet: test the document it was generated "
-              "from with 'behavior: FILE' (its manual sections do not run then)",
-              test_.target.where);
-        return false;
       case TargetKind::state: behavior_ = build_state(); break;
       case TargetKind::behavior: {
         document_ = load(test_.target.file, test_.target.where);
         if (!document_) return false;
-        load_library(*document_);
+        load_library(document_.get());
+        if (failed()) return false;
+        behavior_ = build_document(*document_, test_.parameters, true);
+        break;
+      }
+      case TargetKind::compiled: {
+        compiled_ = find_compiled();
+        if (!compiled_) return false;
+        // Its model is the document: parameters, inputs and expectations are checked against it,
+        // and versions switched to run with the states of its manual sections, as on the robot.
+        document_ = compiled_->document_ptr();
+        compiled_states_ = compiled_->states_with(registry_);
+        load_library(nullptr);
         if (failed()) return false;
         behavior_ = build_document(*document_, test_.parameters, true);
         break;
@@ -223,9 +230,12 @@ private:
     return std::make_shared<const model::Document>(std::move(parsed.document));
   }
 
-  void load_library(const model::Document& document) {
-    const auto dir = std::filesystem::path(document.file).parent_path();
-    (void)library_.load_directory(dir.empty() ? "." : dir);
+  /// The documents of embedded behaviors: those beside `document` (when it is a file), then `library:`.
+  void load_library(const model::Document* document) {
+    if (document) {
+      const auto dir = std::filesystem::path(document->file).parent_path();
+      (void)library_.load_directory(dir.empty() ? "." : dir);
+    }
     for (const auto& d : test_.library) {
       std::error_code ec;
       if (!std::filesystem::is_directory(d, ec)) {
@@ -236,8 +246,37 @@ private:
     }
   }
 
+  /// The state library documents are checked and built with: with the states of the compiled
+  /// behavior's manual sections when the test runs one.
+  [[nodiscard]] const StateRegistry& states() const { return compiled_states_ ? *compiled_states_ : registry_; }
+
+  /// The compiled behavior `run: compiled:` names; nullptr (and the error) when there is none.
+  std::shared_ptr<const codegen::CompiledBehavior> find_compiled() {
+    const Target& t = test_.target;
+    const auto& compiled = options_.compiled;
+    if (compiled) {
+      if (auto b = compiled->find(t.name)) return b;
+    }
+    const auto names = compiled ? compiled->names() : std::vector<std::string>{};
+    if (names.empty()) {
+      error("behavior-unknown",
+            "there is no compiled behavior '" + t.name +
+                "': no behavior plugin is loaded. Build it with tandem_add_behavior() and give its file or "
+                "directory with 'tandem test --behavior-path' (or " +
+                codegen::behavior_path_variable + ")",
+            t.where);
+      return nullptr;
+    }
+    const std::string best = closest(t.name, names);
+    error("behavior-unknown",
+          "there is no compiled behavior '" + t.name + "'" + (best.empty() ? "" : ": did you mean '" + best + "'?") +
+              " (compiled behaviors on the behavior path: " + clip(list(names), 300) + ")",
+          t.where);
+    return nullptr;
+  }
+
   [[nodiscard]] bool checked(const model::Document& document) {
-    const auto diagnostics = model::check(document, registry_, library_.resolver(), {.warnings = false});
+    const auto diagnostics = model::check(document, states(), library_.resolver(), {.warnings = false});
     for (const auto& d : diagnostics) result_.diagnostics.push_back(d);
     return !model::has_errors(diagnostics);
   }
@@ -369,8 +408,10 @@ private:
       return nullptr;
     }
     std::vector<std::pair<std::string, Value>> inputs;
+    const bool compiled = first && compiled_;
     if (first) {
-      if (!checked(document)) return nullptr;
+      // A compiled behavior's model is checked where it is built, with the states of its plugin.
+      if (!compiled && !checked(document)) return nullptr;
       for (const auto& in : test_.inputs) {
         const bool declared = std::any_of(document.interface.input_keys.begin(), document.interface.input_keys.end(),
                                           [&](const model::Name& n) { return n.text == in.name; }) ||
@@ -387,7 +428,8 @@ private:
       if (failed()) return nullptr;
     }
     try {
-      auto root = model::build_container(document, registry_, library_.resolver(), values);
+      if (compiled) return build_compiled(std::move(values), std::move(inputs));
+      auto root = model::build_container(document, states(), library_.resolver(), values);
       if (!substitute(*root, first, why)) return nullptr;
       return std::make_unique<Behavior>(std::move(root),
                                         BehaviorOptions{.name = document.name,
@@ -398,6 +440,20 @@ private:
       if (first) error("build-failed", e.what(), where);
       return nullptr;
     }
+  }
+
+  /// The compiled behavior the test starts, its substitutes put in before it is assembled. Throws
+  /// what the build throws (its manual creation section refusing the parameters, a failed check).
+  std::unique_ptr<Behavior> build_compiled(std::vector<std::pair<std::string, Value>> parameters,
+                                           std::vector<std::pair<std::string, Value>> inputs) {
+    bool substituted = false;
+    auto built = codegen::build_behavior(
+        *compiled_, registry_,
+        {.build = {.parameters = std::move(parameters), .inputs = std::move(inputs), .autonomy = test_.autonomy},
+         .compiled = options_.compiled,
+         .documents = library_.resolver(),
+         .built = [&](Container& root) { substituted = substitute(root, true, nullptr); }});
+    return substituted ? std::move(built) : nullptr;
   }
 
   /// Puts the substitutes in. For the behavior the test starts (`first`), what does not fit and a
@@ -759,6 +815,8 @@ private:
   Tracker tracker_;  // before the behaviors: it outlives them
   SimulatedClock clock_;
   model::BehaviorSet library_;
+  std::shared_ptr<const codegen::CompiledBehavior> compiled_;  // keeps its plugin loaded
+  std::optional<StateRegistry> compiled_states_;
   std::shared_ptr<const model::Document> document_;
   std::map<std::string, std::shared_ptr<const model::Document>> switch_documents_;
   std::shared_ptr<detail::Waiting> waiting_ = std::make_shared<detail::Waiting>();  // shared with the substitutes

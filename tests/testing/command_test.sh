@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # `tandem test` end to end: one line per test, the closing line, exit codes, JUnit XML, discovery.
-# Usage: command_test.sh TANDEM_BINARY SOURCE_DIR
+# Usage: command_test.sh TANDEM_BINARY SOURCE_DIR [PATROL_PLUGIN]
+# PATROL_PLUGIN: the tutorial's compiled Patrol (patrol.so), for `run: compiled:`.
 set -u
 tandem=$1
 src=$2
+patrol=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -95,6 +97,34 @@ expect "--junit into a directory that does not exist exits 2" 2 "$tandem" test "
 
 # --- plugins ---------------------------------------------------------------------------------------
 expect "--plugin-path is understood" 0 "$tandem" --plugin-path "$work/empty" test "$work/suite"
+
+# --- compiled behaviors ----------------------------------------------------------------------------
+cat >"$work/compiled.test.yaml" <<'YAML'
+format: 1
+name: compiled patrol
+run: {compiled: Patrol}
+parameters: {checkpoints: 1}
+expect: {outcome: done, outputs: {surveyed: 1}}
+YAML
+cat >"$work/misspelled.test.yaml" <<'YAML'
+format: 1
+run:
+  compiled: Patrl
+expect: {outcome: done}
+YAML
+expect "run: compiled: without a behavior plugin exits 2" 2 env -u TANDEM_BEHAVIOR_PATH "$tandem" test "$work/compiled.test.yaml"
+contains "and says where plugins come from" "no behavior plugin is loaded"
+if [ -n "$patrol" ]; then
+  expect "--behavior-path FILE loads the compiled behavior" 0 "$tandem" test "$work/compiled.test.yaml" --behavior-path "$patrol"
+  line "its line" "PASS  compiled patrol  ($work/compiled.test.yaml, 0.900 s simulated)"
+  expect "so does TANDEM_BEHAVIOR_PATH, with a directory" 0 env TANDEM_BEHAVIOR_PATH="$(dirname "$patrol")" "$tandem" test "$work/compiled.test.yaml"
+  expect "an unknown compiled behavior exits 2" 2 "$tandem" test "$work/misspelled.test.yaml" --behavior-path "$patrol"
+  contains "with the closest one, at its line" \
+    "$work/misspelled.test.yaml:3:3: error: there is no compiled behavior 'Patrl': did you mean 'Patrol'? (compiled behaviors on the behavior path: Patrol) [behavior-unknown]"
+  expect "a behavior path entry that does not exist is a warning" 0 "$tandem" test "$work/compiled.test.yaml" \
+    --behavior-path "$work/nothing-here" --behavior-path "$patrol"
+  contains "on stderr" "warning: $work/nothing-here: behavior search path entry does not exist"
+fi
 
 echo "$passes passed, $failures failed"
 [ "$failures" -eq 0 ]

@@ -393,11 +393,6 @@ TEST(Runner, WhatTheTestNamesMustExist) {
   EXPECT_EQ(located(expectations.diagnostics),
             (std::vector<std::string>{"3:19: bad-value: 'finished' is not an outcome of Wait (its outcomes: done)",
                                       "3:39: bad-value: 'data' is not an output key of Wait (its output keys: none)"}));
-  const TestResult compiled =
-      run_file(dir, "d.test.yaml", "format: 1\nrun: {compiled: Patrol}\nexpect: {outcome: done}\n");
-  ASSERT_EQ(compiled.diagnostics.size(), 1u);
-  EXPECT_EQ(compiled.diagnostics[0].code, "not-supported");
-  EXPECT_NE(compiled.diagnostics[0].message.find("code generation"), std::string::npos);
 }
 
 TEST(Runner, ABehaviorThatDoesNotCheckIsReportedInItsOwnFile) {

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tandem/codegen/compiled.hpp"
 #include "tandem/model/plugin.hpp"
 #include "tandem/states/generic.hpp"
 #include "tandem/testing/runner.hpp"
@@ -63,6 +64,25 @@ inline const StateRegistry& library() {
     return r;
   }();
   return registry;
+}
+
+/// The compiled behaviors of the examples (the tutorial's Patrol, built by the project's CMake with
+/// tandem_add_behavior), as `tandem test --behavior-path` loads them for the example tests.
+inline std::shared_ptr<const codegen::CompiledLibrary> compiled() {
+  static const auto library = [] {
+    auto l = std::make_shared<codegen::CompiledLibrary>();
+#ifdef TANDEM_EXAMPLE_BEHAVIORS
+    const codegen::BehaviorReport report = l->load({fs::path(TANDEM_EXAMPLE_BEHAVIORS)});
+    if (!report.ok()) ADD_FAILURE() << report.summary();
+#endif
+    return std::shared_ptr<const codegen::CompiledLibrary>(std::move(l));
+  }();
+  return library;
+}
+
+/// How the example tests run: with the compiled behaviors of the examples.
+inline RunOptions with_compiled() {
+  return {.compiled = compiled()};
 }
 
 /// The example behaviors and their tests.

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -176,6 +177,10 @@ struct PrepareOptions {
   model::BehaviorResolver documents{};
   /// Check the model against the state library before building, as the onboard does for documents.
   bool check = true;
+  /// Called with the built tree before it becomes the behavior (which binds its userdata and
+  /// assigns its paths), so that states can still be replaced: a behavior test's substitutes. What
+  /// it throws is reported like a failed build.
+  std::function<void(Container& root)> built{};
 };
 
 /// The runnable behavior: its model checked (errors only) against `library` plus its own states,

@@ -5,6 +5,7 @@
 // result and the same events every time, and a ten-minute mission takes milliseconds.
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,10 @@
 #include "tandem/core/behavior.hpp"
 #include "tandem/core/registry.hpp"
 #include "tandem/testing/test_file.hpp"
+
+namespace tandem::codegen {
+class CompiledLibrary;
+}
 
 namespace tandem::testing {
 
@@ -76,10 +81,14 @@ struct RunOptions {
   /// More ticks than this at one simulated instant means the behavior never lets time pass (a
   /// state ticking more than 1e9 times a second has a period of 0): the run stops and the test fails.
   std::size_t max_ticks_per_instant = 10'000;
+  /// The compiled behaviors `run: compiled: NAME` finds (codegen::CompiledLibrary::load on the
+  /// behavior search path); none: such a test is invalid and says where to find them.
+  std::shared_ptr<const codegen::CompiledLibrary> compiled{};
 };
 
-/// Runs `test` with the states of `registry`. Never throws for anything the test or what it runs
-/// does: invalid input gives Verdict::error with diagnostics, a failing behavior is an outcome.
+/// Runs `test` with the states of `registry` (and, for a compiled behavior, the states of its
+/// manual sections). Never throws for anything the test or what it runs does: invalid input gives
+/// Verdict::error with diagnostics, a failing behavior is an outcome.
 [[nodiscard]] TestResult run_test(const TestFile& test, const StateRegistry& registry, const RunOptions& options = {});
 
 /// A result that could not run because the test file does not read (diagnostics from load_test).

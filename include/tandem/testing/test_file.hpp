@@ -33,7 +33,7 @@ inline constexpr Duration default_time_limit = std::chrono::minutes(10);
 enum class TargetKind : std::uint8_t {
   state,     ///< one state implementation of the library, with parameter values
   behavior,  ///< a behavior document (a file)
-  compiled,  ///< a behavior compiled by code generation, by name (not available yet)
+  compiled,  ///< a behavior compiled by code generation, by name (RunOptions::compiled)
 };
 [[nodiscard]] std::string_view to_string(TargetKind kind) noexcept;
 
