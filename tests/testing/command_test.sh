@@ -117,6 +117,16 @@ contains "and says where plugins come from" "no behavior plugin is loaded"
 if [ -n "$patrol" ]; then
   expect "--behavior-path FILE loads the compiled behavior" 0 "$tandem" test "$work/compiled.test.yaml" --behavior-path "$patrol"
   line "its line" "PASS  compiled patrol  ($work/compiled.test.yaml, 0.900 s simulated)"
+  cat >"$work/document.test.yaml" <<YAML
+format: 1
+name: patrol document
+run: {behavior: $src/examples/t02_compiled_behavior/patrol.yaml}
+parameters: {checkpoints: 1}
+expect: {outcome: done, outputs: {surveyed: 1}}
+YAML
+  expect "a document using a manual section's state, without its plugin, is invalid" 2 \
+    env -u TANDEM_BEHAVIOR_PATH "$tandem" test "$work/document.test.yaml"
+  expect "and passes with the plugin on the behavior path" 0 "$tandem" test "$work/document.test.yaml" --behavior-path "$patrol"
   expect "so does TANDEM_BEHAVIOR_PATH, with a directory" 0 env TANDEM_BEHAVIOR_PATH="$(dirname "$patrol")" "$tandem" test "$work/compiled.test.yaml"
   expect "an unknown compiled behavior exits 2" 2 "$tandem" test "$work/misspelled.test.yaml" --behavior-path "$patrol"
   contains "with the closest one, at its line" \
