@@ -18,6 +18,10 @@ tokens=$work
 make_tokens "$work" 3f9a0c2e
 mkdir "$work/library" "$work/edits"
 cp "$source_dir"/examples/behaviors/*.yaml "$work/library/"
+# Hello World may wait up to 10 s; the steps below take longer than that on a loaded machine (under
+# ASan), so the robot's copy may wait 5 minutes: the test ends each wait itself.
+sed -i 's/^    max: 10$/    max: 300/' "$work/library/hello_world.yaml"
+grep -q "max: 300" "$work/library/hello_world.yaml" || fail "hello_world.yaml's pause has no 'max: 10' to raise"
 write_ask_then_hold "$work/library/ask_then_hold.yaml"
 
 "$tandem" onboard --port 0 --port-file "$work/port" --tokens "$work/tokens" --library "$work/library" \
@@ -79,9 +83,9 @@ eventually watch_shows "status finished Ask Then Hold: finished" || fail "the be
 
 # ---- lock and switch to a modified copy of an example --------------------------------------------
 
-expect 0 supervisor start "Hello World" -p pause=10
+expect 0 supervisor start "Hello World" -p pause=120
 eventually status_shows "active /wait" || fail "Hello World does not wait: $out"
-sed 's/text: Goodbye\./text: Goodbye from the new version./' "$source_dir/examples/behaviors/hello_world.yaml" \
+sed 's/text: Goodbye\./text: Goodbye from the new version./' "$work/library/hello_world.yaml" \
   >"$work/edits/hello_world.yaml"
 grep -q "Goodbye from the new version" "$work/edits/hello_world.yaml" || fail "the edit did not apply"
 
@@ -110,9 +114,9 @@ eventually watch_shows "status finished Hello World: finished" || fail "Hello Wo
 
 # ---- a whole document the robot does not have ----------------------------------------------------
 
-sed 's/^name: Hello World/name: Hello Again/' "$source_dir/examples/behaviors/hello_world.yaml" \
+sed 's/^name: Hello World/name: Hello Again/' "$work/library/hello_world.yaml" \
   >"$work/edits/hello_again.yaml"
-expect 0 supervisor start --file "$work/edits/hello_again.yaml" -p pause=10
+expect 0 supervisor start --file "$work/edits/hello_again.yaml" -p pause=120
 eventually status_shows "behavior 'Hello Again'" || fail "the sent document does not run: $out"
 
 # ---- a clean stop --------------------------------------------------------------------------------
