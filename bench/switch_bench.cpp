@@ -4,10 +4,11 @@
 // onboard::Onboard does it: decode the message, apply the patch in place to the running version's
 // JSON, read the document, hash it (the version id), check and build (on the worker thread while B
 // keeps ticking), then the switch conditions and the move of the running state at a tick boundary,
-// the end of B (its states and its document), and B' ticking. Each step's CPU time is a counter
-// (µs per switch); tick_thread_us is the part on the tick thread. json_us, the check that the
-// patched JSON is the new version's (for the next patch), is not timed: the onboard does it on
-// the io thread while the worker checks and builds.
+// and B' ticking. Each step's CPU time is a counter (µs per switch); tick_thread_us is the part on
+// the tick thread. Two counters are not timed, being off the way to B' ticking: json_us, the check
+// that the patched JSON is the new version's (for the next patch), which the onboard does on the io
+// thread while the worker checks and builds; end_of_b_us, freeing B (its states and its document),
+// which the executive hands to the worker thread (engine::Executive::release) while B' ticks.
 //   build/bin/tandem-bench --benchmark_filter=Switch --benchmark_repetitions=5
 
 #include <benchmark/benchmark.h>
@@ -49,7 +50,7 @@ public:
   void report(benchmark::State& state) const {
     const auto n = static_cast<double>(state.iterations());
     for (std::size_t i = 0; i < count; ++i) state.counters[names[i]] = total_[i] / 1000.0 / n;
-    state.counters["tick_thread_us"] = (total_[7] + total_[8]) / 1000.0 / n;
+    state.counters["tick_thread_us"] = total_[7] / 1000.0 / n;
   }
 
 private:
@@ -129,14 +130,19 @@ void SwitchFromMessage(benchmark::State& state) {
       state.SkipWithError(refusal->message.c_str());
       break;
     }
-    steps.done(7);
-    r.behavior = std::move(next);  // the end of B, before B' ticks
-    r.document = std::move(document);
+    std::shared_ptr<const Behavior> ended = std::exchange(r.behavior, std::move(next));
+    std::shared_ptr<const Document> ended_document = std::exchange(r.document, std::move(document));
     r.json = std::move(json);
     r.id = next_id;
-    steps.done(8);
     r.behavior->tick(Time::zero());  // B' ticking
     steps.done(7);
+    // On the worker thread while B' ticks, off the way to B' ticking.
+    state.PauseTiming();
+    steps.start();
+    ended.reset();
+    ended_document.reset();
+    steps.done(8);
+    state.ResumeTiming();
   }
   steps.report(state);
 }

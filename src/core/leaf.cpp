@@ -1,12 +1,20 @@
 #include "tandem/core/behavior.hpp"
 #include "tandem/core/node.hpp"
 
+#include <optional>
+
 namespace tandem {
 
 Leaf::Leaf(std::shared_ptr<const Implementation> implementation, Parameters parameters)
     : Node(NodeKind::state), implementation_(std::move(implementation)), parameters_(std::move(parameters)) {
-  const StateSpec spec = implementation_->instance_spec(parameters_);
-  validate_spec(implementation_->name, spec);
+  // The declaration was validated where it was made (implementation_of, StateRegistry::add): only
+  // what `specialize` gives for these parameters is new, and only that is validated again.
+  std::optional<StateSpec> specialized;
+  if (implementation_->specialize) {
+    specialized = implementation_->specialize(parameters_);
+    validate_spec(implementation_->name, *specialized);
+  }
+  const StateSpec& spec = specialized ? *specialized : implementation_->spec;
   outcomes_ = spec.outcomes;
   for (const auto& k : spec.input_keys) inputs_.push_back(k.name);
   for (const auto& k : spec.output_keys) outputs_.push_back(k.name);

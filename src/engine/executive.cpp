@@ -182,8 +182,14 @@ void Executive::switch_to(Preparation prepare, CommandId command) {
       name_ = ready->name;
       id_ = ready->id;
       report(Status::switched, {}, command);
+      release(std::shared_ptr<const Behavior>(std::move(old)));  // B' ticks meanwhile
     });
   });
+}
+
+void Executive::release(std::shared_ptr<const void> garbage) {
+  if (!garbage) return;
+  enqueue_work([garbage = std::move(garbage)]() mutable { garbage.reset(); });
 }
 
 void Executive::post(std::function<void(const Behavior*)> fn) {
@@ -268,8 +274,8 @@ void Executive::check_link() {
   const auto drop = options_.link_loss.drop_to;
   if (drop && static_cast<int>(behavior_->autonomy()) > static_cast<int>(*drop)) {
     behavior_->log(Severity::warning, "",
-                   "no operator heard for " + seconds + " s: autonomy dropped to '" +
-                       std::string(to_string(*drop)) + "'; waiting transitions keep waiting");
+                   "no operator heard for " + seconds + " s: autonomy dropped to '" + std::string(to_string(*drop)) +
+                       "'; waiting transitions keep waiting");
     behavior_->submit({.id = 0, .action = command::SetAutonomy{*drop}});
   } else {
     behavior_->log(Severity::warning, "",

@@ -227,11 +227,13 @@ public:
 
   void on_status(const engine::StatusReport& r) override {
     std::optional<SessionId> sender;
+    std::shared_ptr<const Version> replaced;  // its document and JSON: freed on the worker thread, not here
     {
       const std::lock_guard lock(o_.mutex_);
       if (r.command != 0) {
         if (auto it = o_.pending_.find(r.command); it != o_.pending_.end()) {
           if (r.status == engine::Status::started || r.status == engine::Status::switched) {
+            if (o_.running_) replaced = std::make_shared<const Version>(std::move(*o_.running_));
             o_.running_ = it->second;
             o_.library_.add(it->second.document);  // a later start of the same version costs nothing
             o_.hashes_.emplace(it->second.document->name, it->second.hash);
@@ -246,6 +248,7 @@ public:
         }
       }
     }
+    o_.executive_.release(std::move(replaced));
     if (!o_.server_) return;
     o_.server_->broadcast(link::Status{kind_of(r.status), r.behavior_id, r.behavior, r.detail, r.command});
     if (sender) {

@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <latch>
+#include <mutex>
+#include <thread>
 
 #include "support/recorder.hpp"
 
@@ -33,6 +35,19 @@ public:
 
 private:
   int needed_;
+};
+
+/// Records the thread that destroys it.
+class Freed final : public State {
+public:
+  static StateSpec spec() { return {.description = "remembers where it is freed", .outcomes = {"done"}}; }
+  ~Freed() override {
+    const std::lock_guard lock(mutex);
+    freed_on.push_back(std::this_thread::get_id());
+  }
+  Outcome execute(Context& ctx) override { return ctx.outcome("done"); }
+  static inline std::mutex mutex;
+  static inline std::vector<std::thread::id> freed_on;
 };
 
 class Throws final : public State {
@@ -140,7 +155,10 @@ TEST_F(ExecutiveTest, FailingPreparationIsReported) {
 TEST_F(ExecutiveTest, ThrowingStateFailsBehaviorAndNextStartWorks) {
   exec->start(
       [] {
-        auto root = StateMachineBuilder().outcomes({"finished"}).add<Throws>("probe", {}, {.transitions = {{"done", "finished"}}}).build();
+        auto root = StateMachineBuilder()
+                        .outcomes({"finished"})
+                        .add<Throws>("probe", {}, {.transitions = {{"done", "finished"}}})
+                        .build();
         return Prepared{std::make_unique<Behavior>(std::move(root)), "probe", 9};
       },
       1);
@@ -186,6 +204,36 @@ TEST_F(ExecutiveTest, SwitchPreparedOnWorkerWhileLockedStateKeepsTicking) {
   ASSERT_EQ(s.active.size(), 2u);
   EXPECT_EQ(s.active[1].path, "/work");
   EXPECT_TRUE(s.active[1].locked);
+}
+
+TEST_F(ExecutiveTest, TheVersionSwitchedAwayFromIsFreedOnTheWorkerThread) {
+  Freed::freed_on.clear();
+  auto worker = std::make_shared<std::thread::id>();
+  exec->start(
+      [worker] {
+        *worker = std::this_thread::get_id();  // preparations run on the worker thread
+        auto root = StateMachineBuilder()
+                        .outcomes({"finished"})
+                        .add<Work>("work", {}, {.transitions = {{"done", "later"}}})
+                        .add<Freed>("later", {}, {.transitions = {{"done", "finished"}}})
+                        .build();
+        return Prepared{std::make_unique<Behavior>(std::move(root)), "patrol", 1};
+      },
+      1);
+  spin_until([&] { return has(Status::running); });
+  exec->submit({.id = 2, .action = command::Lock{"/work"}});
+  spin_until([&] { return out.events.of(EventKind::locked).size() == 1; });
+  exec->switch_to(version(0, 2), 3);
+  spin_until([&] { return has(Status::switched); });
+  const auto freed = [&] {
+    const std::lock_guard lock(Freed::mutex);
+    return Freed::freed_on.size();
+  };
+  spin_until([&] { return freed() == 1; });
+  // This thread is the tick thread (it calls spin_once): B's states are freed elsewhere.
+  const std::lock_guard lock(Freed::mutex);
+  EXPECT_NE(Freed::freed_on[0], std::this_thread::get_id());
+  EXPECT_EQ(Freed::freed_on[0], *worker);
 }
 
 TEST_F(ExecutiveTest, SwitchWithoutLockIsRefusedAndBehaviorGoesOn) {
@@ -241,6 +289,7 @@ TEST_F(ExecutiveTest, LinkLossKeepsLevelByDefault) {
   }
   EXPECT_TRUE(out.events.of(EventKind::autonomy_changed).empty());
   bool logged = false;
-  for (const auto& e : out.events.of(EventKind::log)) logged |= e.message.find("keeping autonomy 'high'") != std::string::npos;
+  for (const auto& e : out.events.of(EventKind::log))
+    logged |= e.message.find("keeping autonomy 'high'") != std::string::npos;
   EXPECT_TRUE(logged);
 }

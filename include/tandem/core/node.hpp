@@ -157,6 +157,9 @@ private:
 /// A state instantiation of a State implementation.
 class Leaf final : public Node {
 public:
+  /// `implementation`'s declaration must be valid (validate_spec; implementation_of and
+  /// StateRegistry::add make sure of it): a behavior has many instances of one implementation, and
+  /// only the interface `specialize` gives an instance is validated here.
   Leaf(std::shared_ptr<const Implementation> implementation, Parameters parameters);
 
   [[nodiscard]] const Implementation& implementation() const noexcept { return *implementation_; }

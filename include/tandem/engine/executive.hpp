@@ -112,6 +112,9 @@ public:
   void switch_to(Preparation prepare, CommandId command);
   /// Runs `fn` on the tick thread at the next boundary, with the current behavior (or nullptr).
   void post(std::function<void(const Behavior*)> fn);
+  /// Frees `garbage` on the worker thread: a version switched away from (its states, its document)
+  /// takes a large part of a millisecond to free, which is not the tick thread's to spend.
+  void release(std::shared_ptr<const void> garbage);
   /// A consistent snapshot, taken on the tick thread.
   [[nodiscard]] std::future<Snapshot> snapshot();
   /// Any message from an operator resets the link-loss timer.
