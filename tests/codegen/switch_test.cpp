@@ -195,6 +195,10 @@ TEST(Switch, TheOldLibraryIsUnloadedAsSoonAsNothingOfItRuns) {
   }
   r.executive.switch_to(compiled(BehaviorPlugin::open(plugin("patrol_v2")), *registry), 3);
   ASSERT_EQ(r.await(3, {Status::switched}).status, Status::switched);
+  // B is freed on the executive's worker thread (Executive::release) while B' ticks: just after.
+  for (int i = 0; i < 10000 && (!library_b.expired() || mapped(image_b)); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   EXPECT_TRUE(library_b.expired());
   EXPECT_FALSE(mapped(image_b));
   r.executive.submit({4, command::Unlock{"/drive"}});
