@@ -6,9 +6,6 @@
 
 #include <malloc.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -16,27 +13,15 @@
 
 namespace {
 
-// Live heap bytes (as malloc accounts them), to measure memory per state instance: temporaries
-// of the builder are freed again and do not count.
-std::atomic<long long> live{0};
+/// Heap bytes in use, as malloc accounts them (headers included): temporaries of the builder are freed again and do
+/// not count. Asked of malloc rather than counted by a replaced operator new, which would slow
+/// every other benchmark in this binary.
+long long live() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<long long>(m.uordblks + m.hblkhd);  // the arena's chunks and the mmapped ones
+}
 
 }  // namespace
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    live.fetch_add(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  if (p) live.fetch_sub(static_cast<long long>(malloc_usable_size(p)), std::memory_order_relaxed);
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  operator delete(p);
-}
 
 namespace {
 
@@ -142,9 +127,9 @@ void CoreMemoryPerState(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   double per_state = 0;
   for (auto _ : state) {
-    const long long before = live.load();
+    const long long before = live();
     Behavior b(chain(n), {.name = "chain"});
-    per_state = static_cast<double>(live.load() - before) / static_cast<double>(n);
+    per_state = static_cast<double>(live() - before) / static_cast<double>(n);
     benchmark::DoNotOptimize(&b);
   }
   state.counters["bytes_per_state"] = per_state;
