@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
+
 #include <memory>
 #include <string>
 #include <utility>
@@ -27,6 +29,10 @@ struct Shared {
 /// "NAME=VALUE" -> (NAME, VALUE): VALUE is read as JSON (so 3, true, [1, 2] and {"x": 1} are typed)
 /// and taken as text when it is not JSON (cp1 -> "cp1"). Throws CLI::ValidationError without '='.
 [[nodiscard]] std::pair<std::string, Value> parse_assignment(const std::string& text);
+
+/// SIGINT and SIGTERM, blocked in the calling thread. Called before any thread starts, so that every
+/// thread inherits the mask and the signals reach only the one that waits for them (sigwait).
+[[nodiscard]] sigset_t block_stop_signals();
 
 void add_check(CLI::App& app, Shared& shared);
 void add_states(CLI::App& app, Shared& shared);

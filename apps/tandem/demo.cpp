@@ -730,11 +730,7 @@ int run_interactive(const DemoArgs& args, const Shared& shared) {
               << " (build it with scripts/ui.sh build, or give --ui DIR)\n";
     return 2;
   }
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  const sigset_t set = block_stop_signals();
   Launch l;
   try {
     l = launch(args, shared, args.site, timeline, args.time_scale > 0 ? args.time_scale : 1.0, true);

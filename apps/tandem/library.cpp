@@ -1,4 +1,6 @@
-// The state library every sub-command uses, and parsing of NAME=VALUE arguments.
+// What every sub-command shares: the state library, NAME=VALUE arguments, the stop signals.
+
+#include <pthread.h>
 
 #include <filesystem>
 #include <iostream>
@@ -31,6 +33,15 @@ std::pair<std::string, Value> parse_assignment(const std::string& text) {
   const std::string value = text.substr(eq + 1);
   Value typed = Value::parse(value, nullptr, false);
   return {name, typed.is_discarded() ? Value(value) : typed};
+}
+
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
 }
 
 }  // namespace tandem::app

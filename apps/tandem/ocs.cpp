@@ -83,11 +83,7 @@ int run_ocs(const OcsArgs& args, const Shared& shared) {
   for (const auto& w : options.server.tokens.warnings()) std::cerr << "[warning] " << w << "\n";
 
   // SIGINT and SIGTERM stop the station; blocked before any thread starts so that they reach sigwait.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  const sigset_t set = block_stop_signals();
 
   const auto registry = load_library(shared);
   const std::string robot = args.connect.empty() ? std::string("no robot") : "robot " + args.connect;

@@ -67,11 +67,7 @@ int run_onboard(const OnboardArgs& args, const Shared& shared) {
   }
 
   // SIGINT and SIGTERM stop the onboard cleanly: the running behavior is preempted first.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  const sigset_t set = block_stop_signals();
 
   SteadyClock steady;
   SimulatedClock simulated;

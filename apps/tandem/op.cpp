@@ -271,11 +271,7 @@ std::optional<model::Document> load(const std::string& file) {
 int run_op(const std::string& verb, const OpArgs& args) {
   // watch ends on SIGINT or SIGTERM: blocked before the client's thread starts, so that it
   // inherits the mask and the signal reaches sigwait below.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  if (verb == "watch") pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  const sigset_t set = verb == "watch" ? block_stop_signals() : sigset_t{};
   Session session(args);
   if (!session.connect()) return unreachable;
   int code = 0;

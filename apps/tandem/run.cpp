@@ -32,12 +32,7 @@ struct RunArgs {
 /// the waiting thread ever sees them.
 class Interrupts {
 public:
-  Interrupts() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
-  }
+  Interrupts() : set_(block_stop_signals()) {}
   void forward_to(engine::Executive& executive) {
     thread_ = std::thread([this, &executive] {
       const timespec tick{0, 100'000'000};
@@ -57,7 +52,7 @@ public:
   Interrupts& operator=(const Interrupts&) = delete;
 
 private:
-  sigset_t set_{};
+  const sigset_t set_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

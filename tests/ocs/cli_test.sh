@@ -91,18 +91,7 @@ eventually watch_shows "transition /ask outcome #0" || fail "the watcher shows n
 eventually watch_shows '"type":"transition"' watch.json || fail "the second watcher shows no transition"
 eventually watch_shows '"type":"entered"' watch.json || fail "the second watcher shows no entered"
 
-expect 0 operator userdata target
-contains '/hold target = "checkpoint 2"'
-expect 1 operator userdata target --state /nowhere
-expect 0 operator pause
-eventually status_shows "paused" || fail "not paused: $out"
-expect 0 operator resume
-expect 0 operator repeat
-expect 0 operator autonomy low
-eventually status_shows "autonomy low" || fail "autonomy did not change: $out"
-expect 1 operator force no_such_outcome
-expect 0 operator force done --state /hold
-eventually watch_shows "status finished Ask Then Hold: finished" || fail "the behavior did not finish"
+operate_ask_then_hold
 
 # ---- a start of the station's version, lock, switch, unlock ----------------------------------------
 

@@ -65,21 +65,7 @@ expect 0 operator confirm
 eventually status_shows "active /hold" || fail "the confirmation did not take the outcome: $out"
 eventually watch_shows "transition /ask outcome #0" || fail "the watch shows no transition"
 
-expect 0 operator userdata target
-contains '/hold target = "checkpoint 2"'
-expect 0 operator userdata target --state /
-contains '/ target = "checkpoint 2"'
-expect 1 operator userdata target --state /nowhere
-
-expect 0 operator pause
-eventually status_shows "paused" || fail "not paused: $out"
-expect 0 operator resume
-expect 0 operator repeat
-expect 0 operator autonomy low
-eventually status_shows "autonomy low" || fail "autonomy did not change: $out"
-expect 1 operator force no_such_outcome
-expect 0 operator force done --state /hold
-eventually watch_shows "status finished Ask Then Hold: finished" || fail "the behavior did not finish"
+operate_ask_then_hold
 
 # ---- lock and switch to a modified copy of an example --------------------------------------------
 

@@ -79,6 +79,27 @@ status_shows() {
 # watch_shows TEXT [LOG]: whether a watcher's log (watch.log) has TEXT.
 watch_shows() { grep -qF -- "$1" "$work/${2:-watch.log}"; }
 
+# operate_ask_then_hold: with Ask Then Hold (below) at /hold and a watcher's log in watch.log, the
+# operator's commands one by one, each checked by its effect, at $url (an onboard or a station):
+# userdata, pause, resume, repeat, autonomy, a refused and an accepted force that ends the behavior.
+operate_ask_then_hold() {
+  expect 0 operator userdata target
+  contains '/hold target = "checkpoint 2"'
+  expect 0 operator userdata target --state /
+  contains '/ target = "checkpoint 2"'
+  expect 1 operator userdata target --state /nowhere
+
+  expect 0 operator pause
+  eventually status_shows "paused" || fail "not paused: $out"
+  expect 0 operator resume
+  expect 0 operator repeat
+  expect 0 operator autonomy low
+  eventually status_shows "autonomy low" || fail "autonomy did not change: $out"
+  expect 1 operator force no_such_outcome
+  expect 0 operator force done --state /hold
+  eventually watch_shows "status finished Ask Then Hold: finished" || fail "the behavior did not finish"
+}
+
 # A behavior that asks the operator (autonomy high), then waits long enough for anything.
 write_ask_then_hold() {
   cat >"$1" <<'EOF'
