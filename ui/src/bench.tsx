@@ -1,8 +1,10 @@
 // The editor's canvas on a generated behavior of ?states=N states (bench/render.mjs loads it),
 // through the editor's own path: the canvas gets a document without positions, lays it out
-// (elkjs in its web worker, or the quick layout for large containers) and draws it. Times the
-// layout, the first render until React Flow has drawn and measured every node it shows, and one
-// edit (a rename) until the renamed state is drawn and measured. The results go to window.benchResult.
+// (the quick layout at once, then elkjs's from its web worker up to 120 states) and draws it. Times
+// the layout, the first render until React Flow has drawn and measured every node it shows, the
+// time until elkjs's layout is drawn in its place (`refinedMs`, from the start; the first drawing
+// when that is elkjs's already or the container is large), and one edit (a rename) until the
+// renamed state is drawn and measured. The results go to window.benchResult.
 
 import { StrictMode, useCallback, useEffect, useMemo, useRef, useState } from 'react';
 import { createRoot } from 'react-dom/client';
@@ -31,18 +33,21 @@ const frame = () => new Promise((r) => requestAnimationFrame(() => setTimeout(r,
 
 function Bench() {
   const [doc, setDoc] = useState<BehaviorDocument>(() => generateDocument(states));
-  const phase = useRef<'render' | 'edit' | 'done'>('render');
+  const phase = useRef<'render' | 'refine' | 'edit' | 'done'>('render');
   const t0 = useMemo(() => performance.now(), []);
   const t = useRef(0);
   const [rendered, setRendered] = useState(false);
+  const [refined, setRefined] = useState(false);
   const initialized = useNodesInitialized();
   const flow = useReactFlow();
   const selection = useMemo(() => [], []);
-  const onRendered = useCallback((info: { nodes: number; layoutMs: number }) => {
-    if (phase.current !== 'render') return;
-    result.layoutMs = info.layoutMs;
-    setRendered(true);
-  }, []);
+  const onRendered = useCallback((info: { nodes: number; layoutMs: number; refined: boolean }) => {
+    if (phase.current === 'render' && !rendered) {
+      result.layoutMs = info.layoutMs;
+      setRendered(true);
+    }
+    if (info.refined && phase.current !== 'edit' && phase.current !== 'done') setRefined(true);
+  }, [rendered]);
 
   useEffect(() => {
     if (!rendered || !initialized) return;
@@ -51,12 +56,16 @@ function Bench() {
       if (phase.current === 'render') {
         result.renderMs = performance.now() - t0 - result.layoutMs;
         result.nodes = document.querySelectorAll('.react-flow__node').length;
+        phase.current = 'refine';
+      }
+      if (phase.current === 'refine' && refined) {
+        result.refinedMs = performance.now() - t0;
         phase.current = 'edit';
         t.current = performance.now();
         setDoc((d) => renameState(d, [], 's0', 'start'));
       }
     })();
-  }, [rendered, initialized, t0]);
+  }, [rendered, refined, initialized, t0]);
 
   useEffect(() => {
     if (phase.current !== 'edit' || doc.root.states[0].name !== 'start') return;

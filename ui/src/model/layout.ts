@@ -2,7 +2,9 @@
 // layers along their transitions, each outcome a port on the bottom edge of its state so that
 // edges leave in the order the outcomes are drawn; container outcomes at the bottom. Containers of
 // more than QUICK_LAYOUT_STATES states get the same drawing from quicklayout.ts, in milliseconds
-// where elkjs takes seconds (bench/render.mjs).
+// where elkjs takes seconds (bench/render.mjs). A container opened for the first time is drawn
+// with the quick layout at once and with elkjs's when the worker has it (stagedLayout): elkjs's
+// worker takes a second to start, and its first layouts run before its code is compiled.
 
 import type { ElkExtendedEdge, ElkNode, ElkPort } from 'elkjs/lib/elk-api';
 import type { CanvasEdge, CanvasNode } from './graph';
@@ -28,21 +30,30 @@ async function engine(): Promise<Engine> {
 
 // Layouts by their input: the editor and runtime control draw the same containers, and a container
 // is laid out again each time it is opened.
-const layouts = new Map<string, Promise<ElkNode>>();
+// Each kept with elkjs's answer once it is there (`done`), which stagedLayout then draws at once.
+interface Kept {
+  promise: Promise<ElkNode>;
+  done?: ElkNode;
+}
+const layouts = new Map<string, Kept>();
 const LAYOUTS_KEPT = 16;
 
-function cached(graph: ElkNode): Promise<ElkNode> {
+function cached(graph: ElkNode): Kept {
   const key = JSON.stringify(graph);
-  let out = layouts.get(key);
-  if (out) {
+  let kept = layouts.get(key);
+  if (kept) {
     layouts.delete(key); // most recently used last
   } else {
-    out = engine().then((e) => e.layout(graph));
-    out.catch(() => layouts.delete(key));
+    const k: Kept = { promise: engine().then((e) => e.layout(graph)) };
+    k.promise.then(
+      (out) => (k.done = out),
+      () => layouts.delete(key),
+    );
     if (layouts.size >= LAYOUTS_KEPT) layouts.delete(layouts.keys().next().value!);
+    kept = k;
   }
-  layouts.set(key, out);
-  return out;
+  layouts.set(key, kept);
+  return kept;
 }
 
 export interface LayoutResult {
@@ -61,8 +72,8 @@ export interface LayoutOptions {
 /** Containers with more states than this get the quick layout: elkjs takes seconds for them. */
 export const QUICK_LAYOUT_STATES = 120;
 
-export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions = {}): Promise<LayoutResult> {
-  const spacing = options.spacing ?? 50;
+/** elkjs's input for a container, the notes (placed beside it afterwards) and how many states it has. */
+function elkGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions, spacing: number) {
   const children: ElkNode[] = [];
   const notes: CanvasNode[] = [];
   let states = 0;
@@ -109,14 +120,51 @@ export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], opti
       'elk.layered.spacing.nodeNodeBetweenLayers': String(spacing + 10),
       'elk.spacing.edgeNode': '20',
       'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
-      'elk.layered.thoroughness': '7',
+      // Crossings are minimised starting from the model order (NODES_AND_EDGES): the randomised
+      // trials of a higher thoroughness cost most of the time and drew the generated behaviors of
+      // 30 and 100 states with as many crossings or more
+      'elk.layered.thoroughness': '1',
       'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES',
+      // Loops are the transitions that lead back along a search from the initial marker, as in
+      // the quick layout: the greedy default turned some of a chain's transitions upwards instead
+      'elk.layered.cycleBreaking.strategy': 'DEPTH_FIRST',
       'elk.separateConnectedComponents': 'true',
     },
     children,
     edges: elkEdges,
   };
-  const out = states > QUICK_LAYOUT_STATES ? quickLayout(graph, spacing) : await cached(graph);
+  return { graph, notes, states, elkEdges };
+}
+
+export async function layoutGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions = {}): Promise<LayoutResult> {
+  const spacing = options.spacing ?? 50;
+  const input = elkGraph(nodes, edges, options, spacing);
+  const out = input.states > QUICK_LAYOUT_STATES ? quickLayout(input.graph, spacing) : await cached(input.graph).promise;
+  return place(out, input, spacing);
+}
+
+/** The layout to draw now, and elkjs's still to come when `now` is not elkjs's. */
+export interface StagedLayout {
+  now: LayoutResult;
+  refined?: Promise<LayoutResult>;
+}
+
+/**
+ * For a container opened: elkjs's layout when it is known (laid out before), else the quick layout
+ * now and elkjs's once the worker has it; the quick layout alone above QUICK_LAYOUT_STATES.
+ */
+export function stagedLayout(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptions = {}): StagedLayout {
+  const spacing = options.spacing ?? 50;
+  const input = elkGraph(nodes, edges, options, spacing);
+  const quick = () => place(quickLayout(input.graph, spacing), input, spacing);
+  if (input.states > QUICK_LAYOUT_STATES) return { now: quick() };
+  const kept = cached(input.graph);
+  if (kept.done) return { now: place(kept.done, input, spacing) };
+  return { now: quick(), refined: kept.promise.then((out) => place(out, input, spacing)) };
+}
+
+/** Positions from a layout's output: container outcomes nothing leads to and notes placed after. */
+function place(out: ElkNode, { notes, elkEdges }: ReturnType<typeof elkGraph>, spacing: number): LayoutResult {
   const positions: Record<string, Position> = {};
   let width = 0;
   let height = 0;

@@ -25,7 +25,7 @@ import {
   type NodeHandle,
 } from '@xyflow/react';
 import { buildGraph, estimatedGeometry, INITIAL_ID, type CanvasNode } from '../../model/graph';
-import { layoutGraph } from '../../model/layout';
+import { layoutGraph, stagedLayout, type LayoutResult } from '../../model/layout';
 import { container, hasContainer, type ContainerPath } from '../../model/document';
 import type { Resolver } from '../../model/interface';
 import type { BehaviorDocument, Diagnostic, Position } from '../../model/types';
@@ -71,8 +71,8 @@ export interface CanvasProps {
   onNoteText?: (index: number, text: string) => void;
   /** tells the parent how to run an automatic layout of what is shown (with measured sizes) */
   layoutRef?: React.MutableRefObject<(() => Promise<Record<string, Position>>) | undefined>;
-  /** reported once the graph is drawn: for the benchmark */
-  onRendered?: (info: { nodes: number; layoutMs: number }) => void;
+  /** reported once the graph is drawn (again once elkjs's layout replaced the quick one): for the benchmark */
+  onRendered?: (info: { nodes: number; layoutMs: number; refined: boolean }) => void;
 }
 
 export function Canvas(props: CanvasProps) {
@@ -89,8 +89,9 @@ export function Canvas(props: CanvasProps) {
   const large = graph.nodes.length > LARGE_CANVAS;
   // where the document places the container's states and outcomes, by node id
   const explicit = useMemo(() => explicitPositions(doc, path), [doc, path]);
-  // positions computed for elements the document does not place (display only)
-  const [auto, setAuto] = useState<{ key: string; positions: Record<string, Position> } | undefined>();
+  // positions computed for elements the document does not place (display only); `refined` once
+  // they are elkjs's (a container opened first shows the quick layout, model/layout.ts)
+  const [auto, setAuto] = useState<{ key: string; positions: Record<string, Position>; refined: boolean } | undefined>();
   const layoutMs = useRef(0);
   // Only states without a position call for a layout; a container outcome without one simply goes
   // below the states. It runs when a container opens, and again when a state has neither kind of
@@ -102,18 +103,31 @@ export function Canvas(props: CanvasProps) {
     [statesMissing, graph, explicit, current],
   );
   const needsLayout = statesMissing && (!current || unplaced);
+  const refined = !statesMissing || (!!current && auto!.refined);
   const laying = useRef<unknown>(undefined);
+  // the layout last started: one still to come for an earlier one is dropped
+  const stage = useRef<object>(undefined);
 
   useEffect(() => {
     if (!needsLayout || laying.current === graph) return;
     laying.current = graph;
+    const mine = {};
+    stage.current = mine;
     const t0 = performance.now();
-    void layoutGraph(graph.nodes, graph.edges).then((r) => {
-      if (laying.current !== graph) return; // the graph changed meanwhile: its own layout follows
+    const adopt = (r: LayoutResult, done: boolean) => {
+      if (stage.current !== mine) return;
       layoutMs.current = performance.now() - t0;
-      setAuto({ key, positions: r.positions });
-    });
-  }, [needsLayout, key, graph]);
+      setAuto({ key, positions: r.positions, refined: done });
+    };
+    if (!current) {
+      // A container opened: drawn at once, with elkjs's layout when that is known (or the container
+      // is large), else with the quick one until elkjs's comes. Edits, selections and the checker's
+      // results meanwhile do not stop it; a rename, which starts a layout of its own, does.
+      const staged = stagedLayout(graph.nodes, graph.edges);
+      adopt(staged.now, !staged.refined);
+      void staged.refined?.then((r) => adopt(r, true));
+    } else void layoutGraph(graph.nodes, graph.edges).then((r) => adopt(r, true));
+  }, [needsLayout, key, graph]); // eslint-disable-line react-hooks/exhaustive-deps -- `current` is read as the layout starts
 
   const bottomRow = useMemo(() => {
     let maxY = 0;
@@ -221,7 +235,8 @@ export function Canvas(props: CanvasProps) {
   // large container shows its top, readable, rather than all of it in specks, unless all is asked for.
   const fitted = useRef('');
   useEffect(() => {
-    const stamp = `${key}#${props.fitRequest ?? 0}#${needsLayout ? 'wait' : 'ready'}`;
+    // fitted again once elkjs's layout replaces the quick one
+    const stamp = `${key}#${props.fitRequest ?? 0}#${needsLayout ? 'wait' : refined ? 'refined' : 'quick'}`;
     if (needsLayout || fitted.current === stamp || nodes.length === 0) return;
     fitted.current = stamp;
     const focus = props.focusNode ? 's:' + props.focusNode : undefined;
@@ -231,9 +246,9 @@ export function Canvas(props: CanvasProps) {
         const top = Math.min(...nodes.map((n) => n.position.y));
         void flow.fitView({ nodes: nodes.filter((n) => n.position.y < top + TOP_OF_LARGE), padding: 0.15, maxZoom: 1.2 });
       } else void flow.fitView({ padding: 0.15, maxZoom: 1.2 });
-      props.onRendered?.({ nodes: nodes.length, layoutMs: layoutMs.current });
+      props.onRendered?.({ nodes: nodes.length, layoutMs: layoutMs.current, refined });
     });
-  }, [key, props.fitRequest, props.fitAll, needsLayout, nodes, flow, props.focusNode, props.onRendered, large]);
+  }, [key, props.fitRequest, props.fitAll, needsLayout, refined, nodes, flow, props.focusNode, props.onRendered, large]);
 
   // Bring a node into view when it is outside (a state just added below the others)
   const revealed = useRef(0);
@@ -331,7 +346,7 @@ export function Canvas(props: CanvasProps) {
         style={{ width: '100%', height: '100%' }}
         data-testid={mode === 'edit' ? 'editor-canvas' : 'runtime-canvas'}
         data-container={'/' + path.join('/')}
-        data-laid-out={needsLayout ? 'no' : 'yes'}
+        data-laid-out={needsLayout ? 'no' : refined ? 'yes' : 'quick'}
         onDragOver={(e) => {
           if (mode === 'edit' && e.dataTransfer.types.includes('application/x-tandem-state')) e.preventDefault();
         }}
