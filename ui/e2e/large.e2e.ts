@@ -1,7 +1,9 @@
-// A behavior of 500 states without positions in the editor, in a real browser against a real
-// station: laid out when it opens (the quick layout), shown from its top at a readable zoom with
-// only the states in view drawn; a click selects a state, a rename leaves it where it is drawn,
-// Fit shows the whole container and draws the states then in view. How fast: bench/render.mjs.
+// Behaviors without positions in the editor, in a real browser against a real station. One of 30
+// states: drawn at once (the quick layout), then with elkjs's layout, no two states on each other,
+// and with elkjs's layout at once when opened again. One of 500 states: laid out when it opens
+// (the quick layout), shown from its top at a readable zoom with only the states in view drawn; a
+// click selects a state, a rename leaves it where it is drawn, Fit shows the whole container and
+// draws the states then in view. How fast: bench/render.mjs.
 
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
@@ -18,6 +20,7 @@ beforeAll(async () => {
   stack = await new Stack().start();
   // JSON is YAML: the generated document as it is
   stack.writeLibraryFile('generated_500.yaml', JSON.stringify(generateDocument(500), null, 1));
+  stack.writeLibraryFile('generated_30.yaml', JSON.stringify(generateDocument(30), null, 1));
   browser = await launchBrowser();
   sue = await client(browser, stack, 'supervisor');
   page = sue.page;
@@ -41,13 +44,61 @@ afterAll(async () => {
 
 const box = async (testId: string) => (await page.getByTestId(testId).boundingBox())!;
 const drawn = () => page.locator('[data-testid="editor-canvas"] .react-flow__node').count();
+const laidOut = () => page.getByTestId('editor-canvas').getAttribute('data-laid-out');
+
+/** Where the canvas draws its nodes, in the flow's coordinates (whatever the viewport). */
+const flowPositions = () =>
+  page.locator('[data-testid="editor-canvas"] .react-flow__node').evaluateAll((ns) => Object.fromEntries(ns.map((n) => [n.getAttribute('data-id'), (n as HTMLElement).style.transform])));
+
+async function open(file: string) {
+  await page.getByTestId('open').click();
+  await page.getByTestId(`open-${file}`).click();
+  await page.getByTestId('open-dialog').waitFor({ state: 'detached' });
+  await page.getByTestId('tab-editor').click();
+}
+
+describe('a behavior of 30 states', () => {
+  it('is drawn with elkjs\'s layout, no two nodes on each other, each state below the one before', async () => {
+    await open('generated_30.yaml');
+    await page.getByTestId('state-s0').waitFor();
+    await expect.poll(laidOut, { timeout: 30_000 }).toBe('yes');
+    await page.waitForTimeout(300);
+    const boxes = await page.locator('[data-testid="editor-canvas"] .react-flow__node').evaluateAll((ns) =>
+      ns.map((n) => {
+        const r = n.getBoundingClientRect();
+        return { id: n.getAttribute('data-id'), x: r.x, y: r.y, w: r.width, h: r.height };
+      }),
+    );
+    expect(boxes.length).toBe(32); // 30 states, the outcome, the initial marker
+    const overlapping = [];
+    for (let i = 0; i < boxes.length; i++)
+      for (let j = i + 1; j < boxes.length; j++) {
+        const [a, b] = [boxes[i], boxes[j]];
+        if (a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h) overlapping.push(`${a.id} ${b.id}`);
+      }
+    expect(overlapping).toEqual([]);
+    const top = (name: string) => boxes.find((b) => b.id === `s:${name}`)!.y;
+    for (let i = 1; i < 30; i++) expect(top(`s${i}`), `s${i}`).toBeGreaterThan(top(`s${i - 1}`));
+    await screenshot(page, 'large-00-thirty');
+  });
+
+  it('opened again, is drawn with elkjs\'s layout at once', async () => {
+    const before = await flowPositions();
+    await open('generated_500.yaml');
+    await page.getByTestId('state-s0').waitFor();
+    await open('generated_30.yaml');
+    // the 30 states drawn (not the 500 states' first ones, of the same names)
+    await expect.poll(async () => Object.keys(await flowPositions()).sort(), { timeout: 30_000 }).toEqual(Object.keys(before).sort());
+    // the layout kept from the first time: never the quick one, and where it was
+    expect(await laidOut()).toBe('yes');
+    expect(await flowPositions()).toEqual(before);
+    expect(sue.errors).toEqual([]);
+  });
+});
 
 describe('a behavior of 500 states', () => {
   it('opens at its top, readable, with only the states in view drawn', async () => {
-    await page.getByTestId('open').click();
-    await page.getByTestId('open-generated_500.yaml').click();
-    await page.getByTestId('open-dialog').waitFor({ state: 'detached' });
-    await page.getByTestId('tab-editor').click();
+    await open('generated_500.yaml');
     await page.getByTestId('state-s0').waitFor();
     await page.waitForTimeout(300);
     const canvas = await box('editor-canvas');

@@ -97,7 +97,10 @@ export function Canvas(props: CanvasProps) {
   // below the states. It runs when a container opens, and again when a state has neither kind of
   // position (one renamed); the states stay where they are drawn meanwhile.
   const statesMissing = useMemo(() => graph.nodes.some((n) => n.type === 'state' && !explicit.has(n.id)), [graph, explicit]);
-  const current = auto?.key === key ? auto.positions : undefined;
+  // the positions computed are the document's and the container's: another behavior opened, with
+  // states of the same names, is laid out itself
+  const laidOutKey = `${doc.name}\n${key}`;
+  const current = auto?.key === laidOutKey ? auto.positions : undefined;
   const unplaced = useMemo(
     () => statesMissing && graph.nodes.some((n) => n.type === 'state' && !explicit.has(n.id) && !current?.[n.id]),
     [statesMissing, graph, explicit, current],
@@ -117,7 +120,7 @@ export function Canvas(props: CanvasProps) {
     const adopt = (r: LayoutResult, done: boolean) => {
       if (stage.current !== mine) return;
       layoutMs.current = performance.now() - t0;
-      setAuto({ key, positions: r.positions, refined: done });
+      setAuto({ key: laidOutKey, positions: r.positions, refined: done });
     };
     if (!current) {
       // A container opened: drawn at once, with elkjs's layout when that is known (or the container
@@ -127,7 +130,7 @@ export function Canvas(props: CanvasProps) {
       adopt(staged.now, !staged.refined);
       void staged.refined?.then((r) => adopt(r, true));
     } else void layoutGraph(graph.nodes, graph.edges).then((r) => adopt(r, true));
-  }, [needsLayout, key, graph]); // eslint-disable-line react-hooks/exhaustive-deps -- `current` is read as the layout starts
+  }, [needsLayout, laidOutKey, graph]); // eslint-disable-line react-hooks/exhaustive-deps -- `current` is read as the layout starts
 
   const bottomRow = useMemo(() => {
     let maxY = 0;
