@@ -36,7 +36,10 @@ import { CanvasContext, nodeTypes, type CanvasContextValue, type StateOverlay } 
 const DELETE_KEYS = ['Delete', 'Backspace'];
 const MULTI_SELECT_KEYS = ['Shift', 'Meta', 'Control'];
 
-const LARGE_CANVAS = 150;
+// Above this many nodes all of a container is specks when fitted (a chain of 80 states is 12 000
+// units tall), and drawing only what is in view opens 100 states in two thirds of the time
+// (bench/render.mjs)
+const LARGE_CANVAS = 80;
 /** how much of a large container shows when it opens (flow units from its top) */
 const TOP_OF_LARGE = 700;
 
