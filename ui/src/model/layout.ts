@@ -121,8 +121,8 @@ function elkGraph(nodes: CanvasNode[], edges: CanvasEdge[], options: LayoutOptio
       'elk.spacing.edgeNode': '20',
       'elk.layered.nodePlacement.strategy': 'BRANDES_KOEPF',
       // Crossings are minimised starting from the model order (NODES_AND_EDGES): the randomised
-      // trials of a higher thoroughness cost most of the time and drew the generated behaviors of
-      // 30 and 100 states with as many crossings or more
+      // trials of a higher thoroughness cost half of the time and drew the generated behaviors of
+      // 30 and 100 states no better (without crossings either way)
       'elk.layered.thoroughness': '1',
       'elk.layered.considerModelOrder.strategy': 'NODES_AND_EDGES',
       // Loops are the transitions that lead back along a search from the initial marker, as in
