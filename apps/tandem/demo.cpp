@@ -211,6 +211,7 @@ public:
     };
     station.name = "scripted operator";
     client_ = std::make_unique<link::WebSocketClient>(std::move(station), std::move(cb));
+    client_->start();
   }
   ~ScriptedOperator() { client_->stop(); }
 

@@ -80,6 +80,7 @@ public:
       if (s >= Severity::warning) std::cerr << "tandem op: " << text << "\n";
     };
     client_ = std::make_unique<link::WebSocketClient>(std::move(options), std::move(callbacks));
+    client_->start();
     auto welcome = welcome_.get_future();
     if (welcome.wait_for(timeout()) != std::future_status::ready) {
       std::cerr << "tandem op: no answer from " << args_.url << " within " << args_.timeout << " s\n";

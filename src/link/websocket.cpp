@@ -689,6 +689,7 @@ public:
     const std::lock_guard lock(mutex_);
     return stats_;
   }
+  void start();
   void stop();
 
 private:
@@ -773,6 +774,11 @@ WebSocketClient::Impl::Impl(ClientOptions options, ClientCallbacks callbacks)
   // below 2^53.
   std::random_device random;
   id_prefix_ = 1 + (random() % ((1u << 21) - 1));
+}
+
+void WebSocketClient::Impl::start() {
+  // Called once by the owner; after stop() there is nothing to start.
+  if (stopped_ || thread_.joinable()) return;
   net::post(ioc_, [this] {
     connect();
     retransmit_tick();
@@ -1068,6 +1074,9 @@ std::size_t WebSocketClient::outstanding() const {
 }
 ClientStats WebSocketClient::stats() const {
   return impl_->stats();
+}
+void WebSocketClient::start() {
+  impl_->start();
 }
 void WebSocketClient::stop() {
   impl_->stop();

@@ -74,6 +74,8 @@ Station::Impl::Impl(std::shared_ptr<const StateRegistry> registry, StationOption
     client_ = std::make_unique<link::WebSocketClient>(std::move(client), std::move(cb));
   }
   keeper_ = std::thread([this] { housekeeping(); });
+  // Last: the robot's callbacks use client_ and everything above.
+  if (client_) client_->start();
 }
 
 Station::Impl::~Impl() {

@@ -60,6 +60,7 @@ TEST(FaultProxy, PassesEverythingWhenCalm) {
   FaultProxy proxy(server.port(), FaultPlan{});
   ClientProbe probe;
   WebSocketClient client(testing::client_options(proxy.port(), testing::kOperatorToken), probe.callbacks());
+  client.start();
   std::atomic<int> answered{0};
   for (int i = 0; i < 20; ++i) client.send(Pause{}, [&](const CommandFeedback&) { ++answered; });
   ASSERT_TRUE(eventually([&] { return answered == 20; }));
@@ -95,6 +96,7 @@ TEST(FaultProxy, NoCommandIsLostOrAppliedTwice) {
   options.retransmit_after = 150ms;
   options.handshake_timeout = 2s;
   WebSocketClient client(options, probe.callbacks());
+  client.start();
 
   std::map<CommandId, std::vector<CommandFeedback>> answers;  // by the client
   std::vector<CommandId> ids;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <future>
+#include <memory>
 #include <thread>
 
 #include "link/support/probes.hpp"
@@ -52,6 +53,7 @@ TEST(WebSocket, HandshakeGrantsTheTokensRole) {
   ASSERT_NE(server.port(), 0);
   ClientProbe client_probe;
   WebSocketClient client(testing::client_options(server.port(), kOperatorToken), client_probe.callbacks());
+  client.start();
 
   const auto welcome = client_probe.connected.pop();
   ASSERT_TRUE(welcome.has_value());
@@ -77,6 +79,29 @@ TEST(WebSocket, HandshakeGrantsTheTokensRole) {
   EXPECT_EQ(server.stats().sessions_opened, 1u);
 }
 
+// An owner whose callbacks use the client (the station sends commands of its own when it connects)
+// must have stored it before any callback can run: nothing happens on the network before start().
+TEST(WebSocket, NothingConnectsBeforeStartSoCallbacksMayUseTheClient) {
+  ServerProbe server_probe;
+  WebSocketServer server(testing::server_options(), server_probe.callbacks());
+  ClientProbe probe;
+  std::unique_ptr<WebSocketClient> client;
+  std::atomic<CommandId> sent{0};
+  ClientCallbacks callbacks = probe.callbacks();
+  callbacks.on_connected = [&](const Welcome&) { sent = client->send(Attach{}); };
+  client =
+      std::make_unique<WebSocketClient>(testing::client_options(server.port(), kOperatorToken), std::move(callbacks));
+  EXPECT_FALSE(server_probe.opened.pop(std::chrono::milliseconds(300)).has_value()) << "connected before start()";
+  EXPECT_FALSE(client->connected());
+
+  client->start();
+  const auto received = server_probe.messages.pop();
+  ASSERT_TRUE(received.has_value()) << "the Attach sent from on_connected did not arrive";
+  EXPECT_TRUE(std::holds_alternative<Attach>(received->second));
+  EXPECT_EQ(command_id_of(received->second), sent.load());
+  client->stop();
+}
+
 TEST(WebSocket, CommandsTravelAndFeedbackComesBack) {
   ServerProbe server_probe;
   WebSocketServer* server_ptr = nullptr;
@@ -87,6 +112,7 @@ TEST(WebSocket, CommandsTravelAndFeedbackComesBack) {
   server_ptr = &server;
   ClientProbe client_probe;
   WebSocketClient client(testing::client_options(server.port(), kSupervisorToken), client_probe.callbacks());
+  client.start();
 
   std::promise<CommandFeedback> answered;
   const Start start{0,
@@ -119,7 +145,9 @@ TEST(WebSocket, SeveralClientsEachInItsEncoding) {
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   ClientProbe json_probe, msgpack_probe;
   WebSocketClient json(testing::client_options(server.port(), kObserverToken, Encoding::json), json_probe.callbacks());
+  json.start();
   WebSocketClient msgpack(testing::client_options(server.port(), kOperatorToken), msgpack_probe.callbacks());
+  msgpack.start();
   RawWebSocket raw_json(server.port());
   RawWebSocket raw_msgpack(server.port());
   ASSERT_TRUE(greet(raw_json, Hello{protocol_version, kObserverToken, "raw", Encoding::json}, Encoding::msgpack));
@@ -150,9 +178,12 @@ TEST(WebSocket, CommandsBeyondTheRoleAreRefusedWithFeedback) {
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   ClientProbe observer_probe, operator_probe, supervisor_probe;
   WebSocketClient observer(testing::client_options(server.port(), kObserverToken), observer_probe.callbacks());
+  observer.start();
   WebSocketClient op(testing::client_options(server.port(), kOperatorToken, Encoding::json),
                      operator_probe.callbacks());
+  op.start();
   WebSocketClient supervisor(testing::client_options(server.port(), kSupervisorToken), supervisor_probe.callbacks());
+  supervisor.start();
   ASSERT_TRUE(eventually([&] { return server.sessions().size() == 3; }));
 
   const CommandId pause = observer.send(Pause{});
@@ -190,6 +221,7 @@ TEST(WebSocket, AWrongTokenIsRefusedLoggedAndNotRetried) {
   ClientProbe probe;
   const std::string wrong = "ffffffffffffffffffffffffffffffff";
   WebSocketClient client(testing::client_options(server.port(), wrong), probe.callbacks());
+  client.start();
   const auto refusal = probe.refused.pop();
   ASSERT_TRUE(refusal.has_value());
   EXPECT_EQ(refusal->code, RefusalCode::token);
@@ -331,6 +363,7 @@ TEST(WebSocket, TheClientSendsAgainAfterAReconnectAndTheRobotAppliesOnce) {
   auto options = testing::client_options(server.port(), kOperatorToken);
   options.retransmit_after = 100ms;
   WebSocketClient client(options, probe.callbacks());
+  client.start();
   ASSERT_TRUE(probe.connected.pop().has_value());
 
   std::atomic<int> answers{0};
@@ -377,6 +410,7 @@ TEST(WebSocket, SendIsSafeFromManyThreadsAndKeepsEachThreadsOrder) {
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   ClientProbe probe;
   WebSocketClient client(testing::client_options(server.port(), kObserverToken), probe.callbacks());
+  client.start();
   ASSERT_TRUE(probe.connected.pop().has_value());
   ASSERT_TRUE(eventually([&] { return server.sessions().size() == 1; }));
   constexpr int kThreads = 4;
@@ -412,6 +446,7 @@ TEST(WebSocket, ASessionFromWhichNothingIsHeardIsClosed) {
 
   ClientProbe probe;  // a real client answers the pings and stays
   WebSocketClient client(testing::client_options(server.port(), kOperatorToken), probe.callbacks());
+  client.start();
   ASSERT_TRUE(probe.connected.pop().has_value());
   std::this_thread::sleep_for(1s);
   EXPECT_TRUE(client.connected());
@@ -425,6 +460,7 @@ TEST(WebSocket, TheRobotAcceptsAsManySessionsAsConfigured) {
   WebSocketServer server(options, server_probe.callbacks());
   ClientProbe first_probe;
   WebSocketClient first(testing::client_options(server.port(), kOperatorToken), first_probe.callbacks());
+  first.start();
   ASSERT_TRUE(first_probe.connected.pop().has_value());
   RawWebSocket second(server.port());
   const auto answer = greet(second, Hello{protocol_version, kObserverToken, "second", Encoding::json}, Encoding::json);
@@ -439,6 +475,7 @@ TEST(WebSocket, StoppingTheServerDisconnectsTheClients) {
   auto server_probe = std::make_unique<ServerProbe>();
   auto server = std::make_unique<WebSocketServer>(testing::server_options(), server_probe->callbacks());
   WebSocketClient client(testing::client_options(server->port(), kOperatorToken), probe.callbacks());
+  client.start();
   ASSERT_TRUE(probe.connected.pop().has_value());
   server->stop();
   server->stop();  // twice is harmless
@@ -476,6 +513,7 @@ TEST(WebSocket, ClientsSendWhatTheyQueuedBeforeConnecting) {
   server_ptr = &server;
   ClientProbe probe;
   WebSocketClient client(testing::client_options(server.port(), kOperatorToken), probe.callbacks());
+  client.start();
   std::atomic<int> answered{0};
   for (int i = 0; i < 10; ++i) client.send(Pause{}, [&](const CommandFeedback&) { ++answered; });
   EXPECT_TRUE(eventually([&] { return answered == 10; }));

@@ -86,6 +86,7 @@ public:
       }
     };
     client_ = std::make_unique<link::WebSocketClient>(std::move(o), std::move(cb));
+    client_->start();
   }
   ~Client() { client_->stop(); }
   [[nodiscard]] std::vector<link::Telemetry> received() const {

@@ -289,6 +289,7 @@ public:
       changed_.notify_all();
     };
     client_ = std::make_unique<link::WebSocketClient>(std::move(options), std::move(callbacks));
+    client_->start();
   }
   ~Operator() { client_->stop(); }
   Operator(const Operator&) = delete;

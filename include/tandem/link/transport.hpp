@@ -118,6 +118,9 @@ public:
   /// Commands sent and waiting for their feedback.
   [[nodiscard]] virtual std::size_t outstanding() const = 0;
   [[nodiscard]] virtual ClientStats stats() const = 0;
+  /// Starts connecting; the callbacks may run from now on, on the client's own thread. Separate
+  /// from construction so that an owner whose callbacks use the client has stored it first.
+  virtual void start() = 0;
   /// Closes the connection and stops reconnecting; no callback runs after it returns.
   virtual void stop() = 0;
 

@@ -90,7 +90,7 @@ struct WebSocketUrl {
 
 class WebSocketClient final : public Client {
 public:
-  /// Starts connecting at once; progress is reported through the callbacks.
+  /// Does nothing on the network yet: start() connects; progress is reported through the callbacks.
   WebSocketClient(ClientOptions options, ClientCallbacks callbacks);
   ~WebSocketClient() override;
 
@@ -99,6 +99,7 @@ public:
   [[nodiscard]] std::optional<Welcome> welcome() const override;
   [[nodiscard]] std::size_t outstanding() const override;
   [[nodiscard]] ClientStats stats() const override;
+  void start() override;
   void stop() override;
 
 private:

@@ -247,6 +247,7 @@ public:
     cb.on_refused = [this](const link::Refusal& r) { refusals.push(r); };
     cb.on_message = [this](link::Message m) { messages.push(std::move(m)); };
     client_ = std::make_unique<link::WebSocketClient>(std::move(o), std::move(cb));
+    client_->start();
   }
   ~Client() { client_->stop(); }
   Client(const Client&) = delete;
