@@ -110,7 +110,7 @@ public:
     const std::string_view reason = std::string_view(f.reason).starts_with("refused: ")
                                         ? std::string_view(f.reason).substr(9)
                                         : std::string_view(f.reason);
-    std::cout << what << ": refused: " << reason << "\n";
+    std::cout << what << ": refused: " << reason << " [" << link::to_string(f.code) << "]\n";
     return refused;
   }
 

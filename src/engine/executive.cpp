@@ -132,10 +132,10 @@ void Executive::start(Preparation prepare, CommandId command, std::optional<Auto
       error = e.what();
     }
     enqueue([this, ready, error, command, autonomy] {
-      if (!error.empty()) return report(Status::error, "cannot start: " + error, command);
+      if (!error.empty()) return report(Status::error, "cannot start: " + error, command, Refusal::preparation);
       if (behavior_ && behavior_->running()) {
         return report(Status::error, "cannot start '" + ready->name + "': '" + name_ + "' is running; preempt it first",
-                      command);
+                      command, Refusal::busy);
       }
       if (behavior_) behavior_->remove_observer(*relay_);
       behavior_ = std::move(ready->behavior);
@@ -144,7 +144,7 @@ void Executive::start(Preparation prepare, CommandId command, std::optional<Auto
       reported_end_ = false;
       if (autonomy) behavior_->set_initial_autonomy(*autonomy);
       behavior_->add_observer(*relay_);
-      report(Status::started, {}, command);
+      report(Status::started, {}, command, Refusal::none, behavior_->autonomy());
       behavior_->start(clock_.now());
       if (behavior_->running()) report(Status::running);
     });
@@ -167,15 +167,16 @@ void Executive::switch_to(Preparation prepare, CommandId command) {
     }
     enqueue([this, ready, error, command] {
       switch_pending_ = false;
-      if (!error.empty()) return report(Status::error, "switch refused: the new version " + error, command);
+      if (!error.empty())
+        return report(Status::error, "switch refused: the new version " + error, command, Refusal::preparation);
       if (!behavior_ || !behavior_->running())
-        return report(Status::error, "switch refused: no behavior is running", command);
+        return report(Status::error, "switch refused: no behavior is running", command, Refusal::not_running);
       // At the tick boundary: B has just finished a tick and will not tick again until this returns.
       if (auto refusal = switch_behavior(*behavior_, *ready->behavior)) {
         return report(Status::error,
                       "switch refused [" + refusal->condition + "]" +
                           (refusal->path.empty() ? "" : " at " + refusal->path) + ": " + refusal->message,
-                      command);
+                      command, Refusal::switch_condition);
       }
       std::unique_ptr<Behavior> old = std::exchange(behavior_, std::move(ready->behavior));
       old->remove_observer(*relay_);
@@ -218,8 +219,9 @@ Snapshot Executive::take_snapshot() const {
   return s;
 }
 
-void Executive::report(Status status, std::string detail, CommandId command) {
-  const StatusReport r{status, name_, id_, std::move(detail), command};
+void Executive::report(Status status, std::string detail, CommandId command, Refusal refusal,
+                       std::optional<Autonomy> autonomy) {
+  const StatusReport r{status, name_, id_, std::move(detail), command, refusal, autonomy};
   for (Listener* l : listeners_) l->on_status(r);
 }
 

@@ -64,14 +64,15 @@ TANDEM_LINK_SCHEMA(Welcome, f("version", m.version); f("role", m.role); f("robot
 TANDEM_LINK_SCHEMA(Refusal, f("code", m.code); f("reason", m.reason);)
 TANDEM_LINK_SCHEMA(Status,
     f("status", m.kind); f("behavior", m.behavior); f("name", m.name); f("detail", m.detail);
-    f("command", m.command);)
+    f("command", m.command); f("autonomy", m.autonomy);)
 TANDEM_LINK_SCHEMA(Heartbeat, f("behavior", m.behavior); f("checksum", m.checksum); f("autonomy", m.autonomy);)
 TANDEM_LINK_SCHEMA(Transition, f("state", m.state); f("outcome", m.outcome);)
 TANDEM_LINK_SCHEMA(Entered, f("state", m.state);)
 TANDEM_LINK_SCHEMA(OutcomeRequest, f("state", m.state); f("outcome", m.outcome); f("required", m.required);)
 TANDEM_LINK_SCHEMA(RequestWithdrawn, f("state", m.state);)
 TANDEM_LINK_SCHEMA(OutcomeHeld, f("state", m.state); f("outcome", m.outcome);)
-TANDEM_LINK_SCHEMA(CommandFeedback, f("command", m.command); f("accepted", m.accepted); f("reason", m.reason);)
+TANDEM_LINK_SCHEMA(CommandFeedback,
+    f("command", m.command); f("accepted", m.accepted); f("reason", m.reason); f("code", m.code);)
 TANDEM_LINK_SCHEMA(LogLine, f("severity", m.severity); f("state", m.state); f("text", m.text);)
 TANDEM_LINK_SCHEMA(InputRequest, f("state", m.state); f("request", m.request);)
 TANDEM_LINK_SCHEMA(Structure, f("command", m.command); f("behavior", m.behavior); f("document", m.document);)
@@ -147,6 +148,16 @@ struct EnumInfo<RefusalCode> {
     }
     return std::nullopt;
   }
+};
+
+template <>
+struct EnumInfo<FeedbackCode> {
+  static constexpr std::uint64_t max = 13;
+  static constexpr const char* what =
+      "a refusal code (none, malformed, unexpected, role, unknown_behavior, patch, version, invalid, parameters, "
+      "busy, not_running, switch_condition, rejected, unavailable)";
+  static std::string_view name(FeedbackCode v) { return to_string(v); }
+  static std::optional<FeedbackCode> parse(std::string_view s) { return parse_feedback_code(s); }
 };
 
 template <class T>
@@ -468,6 +479,15 @@ void check(M& m, Reader& reader) {
     if (m.id == 0) reader.fail_whole("id", "command id 0 is reserved: every command needs an id");
     if (m.id > max_command_id) {
       reader.fail_whole("id", "command ids must stay below 2^53, got " + std::to_string(m.id));
+    }
+  }
+  if constexpr (std::is_same_v<M, CommandFeedback>) {
+    if (m.accepted && m.code != FeedbackCode::none) {
+      reader.fail_whole("code",
+                        "an accepted command has no refusal code, got \"" + std::string(to_string(m.code)) + "\"");
+    }
+    if (!m.accepted && m.code == FeedbackCode::none) {
+      reader.fail_whole("code", "a refused command needs a refusal code (docs/protocol.md, \"Refusal codes\")");
     }
   }
   if constexpr (std::is_same_v<M, Start>) {

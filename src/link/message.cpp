@@ -124,6 +124,10 @@ constexpr std::array kNames{
 };
 static_assert(kNames.size() == kAllTypes.size(), "every message type has a name");
 
+constexpr std::array<std::string_view, 14> kFeedbackCodeNames{
+    "none",    "malformed",  "unexpected", "role",        "unknown_behavior", "patch",    "version",
+    "invalid", "parameters", "busy",       "not_running", "switch_condition", "rejected", "unavailable"};
+
 constexpr std::array<std::string_view, 8> kStatusNames{"ready",  "started",   "running",  "finished",
                                                        "failed", "switching", "switched", "error"};
 
@@ -176,6 +180,18 @@ std::string_view to_string(RefusalCode code) noexcept {
     case RefusalCode::busy: return "busy";
   }
   return "malformed";
+}
+
+std::string_view to_string(FeedbackCode code) noexcept {
+  const auto i = static_cast<std::size_t>(code);
+  return i < kFeedbackCodeNames.size() ? kFeedbackCodeNames[i] : "unknown";
+}
+
+std::optional<FeedbackCode> parse_feedback_code(std::string_view text) noexcept {
+  for (std::size_t i = 0; i < kFeedbackCodeNames.size(); ++i) {
+    if (kFeedbackCodeNames[i] == text) return static_cast<FeedbackCode>(i);
+  }
+  return std::nullopt;
 }
 
 std::string_view to_string(StatusKind kind) noexcept {
@@ -306,7 +322,10 @@ std::optional<Message> message_of(const Event& event, BehaviorId behavior, std::
     case EventKind::locked: return Locked{event.state};
     case EventKind::unlocked: return Unlocked{event.state};
     case EventKind::autonomy_changed: return AutonomyChanged{event.autonomy};
-    case EventKind::feedback: return CommandFeedback{event.command, event.accepted, std::string(event.message)};
+    case EventKind::feedback:
+      // The core's refusals: the command does not apply to the behavior as it is now.
+      return CommandFeedback{event.command, event.accepted, std::string(event.message),
+                             event.accepted ? FeedbackCode::none : FeedbackCode::rejected};
     case EventKind::log: return LogLine{event.severity, event.state, std::string(event.message)};
     case EventKind::input_requested:
       return InputRequest{event.state, event.data != nullptr ? *event.data : Value::object()};

@@ -379,7 +379,7 @@ private:
     if (!decoded) {
       server_.count([](ServerStats& s) { ++s.malformed; });
       server_.log(Severity::warning, describe() + ": malformed message: " + decoded.error().message());
-      reply(CommandFeedback{0, false, "malformed message: " + decoded.error().message()});
+      reply(CommandFeedback::refuse(0, FeedbackCode::malformed, "malformed message: " + decoded.error().message()));
       return;
     }
     server_.count([](ServerStats& s) { ++s.messages_received; });
@@ -388,14 +388,14 @@ private:
     if (!id) {
       const Permission permission = authorize(info_.role, message);
       server_.log(Severity::warning, describe() + ": " + permission.reason);
-      reply(CommandFeedback{0, false, permission.reason});
+      reply(CommandFeedback::refuse(0, FeedbackCode::unexpected, permission.reason));
       return;
     }
     if (server_.options_.enforce_roles) {
       if (const Permission permission = authorize(info_.role, message); !permission) {
         server_.count([](ServerStats& s) { ++s.commands_refused; });
         server_.log(Severity::info, describe() + ": command " + std::to_string(*id) + " " + permission.reason);
-        reply(CommandFeedback{*id, false, permission.reason});
+        reply(CommandFeedback::refuse(*id, FeedbackCode::role, permission.reason));
         return;
       }
     }
@@ -942,8 +942,9 @@ void WebSocketClient::Impl::submit(Message message, FeedbackHandler on_feedback)
     return;
   }
   if (outstanding_.size() >= options_.max_outstanding) {
-    const CommandFeedback refused{
-        *id, false, "not sent: " + std::to_string(outstanding_.size()) + " commands already wait for their feedback"};
+    const CommandFeedback refused = CommandFeedback::refuse(
+        *id, FeedbackCode::busy,
+        "not sent: " + std::to_string(outstanding_.size()) + " commands already wait for their feedback");
     log(Severity::warning, "link client: " + refused.reason);
     call(on_feedback, refused);
     return;

@@ -104,15 +104,18 @@ struct Source {
   return out;
 }
 
-/// Whether the robot refused a start because its version is not the one the station thought (it
-/// has none, the patch does not apply to it, or what it built has another hash): it then asks for
-/// the whole document (src/onboard/onboard.cpp). Other refusals would only come again.
-[[nodiscard]] bool asks_for_the_whole_document(const std::string& reason) {
-  return reason.find("the whole document") != std::string::npos;
+[[nodiscard]] Value feedback_json(const link::CommandFeedback& f) {
+  return {{"command", f.command}, {"accepted", f.accepted}, {"reason", f.reason}, {"code", link::to_string(f.code)}};
 }
 
-[[nodiscard]] Value feedback_json(const link::CommandFeedback& f) {
-  return {{"command", f.command}, {"accepted", f.accepted}, {"reason", f.reason}};
+/// The refusal code of an HTTP answer that carries no feedback of the robot's (the station refused).
+[[nodiscard]] link::FeedbackCode code_of_status(int status) noexcept {
+  switch (status) {
+    case 400:
+    case 422: return link::FeedbackCode::invalid;
+    case 404: return link::FeedbackCode::unknown_behavior;
+    default: return link::FeedbackCode::unavailable;
+  }
 }
 
 }  // namespace
@@ -421,11 +424,11 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
   }
   const auto parameters = pairs_of(start.parameters);
   const std::lock_guard lock(mutex_);
-  if (!client_) return respond(HttpResponse::error(503, "this station has no robot: it edits behaviors only"));
+  if (!client_) return respond(HttpResponse::error(503, kNoRobot));
   if (!connected_) {
     return respond(HttpResponse::error(503, "the station is not connected to the robot: " + last_link_event_));
   }
-  const Sent record{document, parameters, start.autonomy};
+  const Sent record{document, parameters};
   const auto answer_with = [this](std::string sent, std::size_t operations, std::string hash, bool retried) {
     return [this, sent, operations, hash, retried](const link::CommandFeedback& f, const std::optional<link::Message>&,
                                                    Respond respond) {
@@ -440,12 +443,13 @@ void Station::Impl::start_route(const HttpRequest& request, Respond respond) {
   };
   const auto whole = [this, start, record, json, answer_with, sent, operations](
                          const link::CommandFeedback& f, const std::optional<link::Message>& reply, Respond respond) {
-    // The robot's version was not the one the station thought: send the whole document once.
-    if (!connected_ || !asks_for_the_whole_document(f.reason)) {
+    // The robot's version was not the one the station thought: send the whole document once. Any
+    // other refusal would only come again. The code decides, never the reason's words.
+    if (!connected_ || !link::wants_whole_document(f.code)) {
       return answer_with(sent, operations, start.hash, false)(f, reply, std::move(respond));
     }
     log(Severity::info, "station: the robot refused the start of '" + start.behavior + "' against its version (" +
-                            f.reason + "); sending the whole document");
+                            std::string(link::to_string(f.code)) + ": " + f.reason + "); sending the whole document");
     link::Start again = start;
     again.id = 0;
     again.revision = link::Document{json};
@@ -479,6 +483,11 @@ void Station::Impl::start_for_client(const link::SessionInfo& session, CommandId
     const Value j = Value::parse(response.body, nullptr, false);
     const bool accepted = response.status == 200 && j.value("accepted", false);
     std::string reason = j.value("error", j.value("reason", std::string()));
+    auto code = link::FeedbackCode::none;
+    if (!accepted) {
+      const auto given = link::parse_feedback_code(j.value("code", std::string()));
+      code = given && *given != link::FeedbackCode::none ? *given : code_of_status(response.status);
+    }
     if (accepted) {
       const std::string sent = j.value("sent", std::string());
       reason = "the station's version " + j.value("hash", std::string()) +
@@ -486,7 +495,7 @@ void Station::Impl::start_for_client(const link::SessionInfo& session, CommandId
                 : sent == "name" ? ", the robot's own"
                                  : ", sent whole");
     }
-    feedback(to, {command, accepted, reason});
+    feedback(to, {command, accepted, reason, code});
   });
 }
 
@@ -504,7 +513,7 @@ void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
     return respond(invalid("the new version fails the consistency check: nothing was sent", diagnostics));
   }
   const std::lock_guard lock(mutex_);
-  if (!client_) return respond(HttpResponse::error(503, "this station has no robot: it edits behaviors only"));
+  if (!client_) return respond(HttpResponse::error(503, kNoRobot));
   if (!connected_) {
     return respond(HttpResponse::error(503, "the station is not connected to the robot: " + last_link_event_));
   }
@@ -539,7 +548,7 @@ void Station::Impl::switch_route(const HttpRequest& request, Respond respond) {
         j["patch"] = patch;
         r(HttpResponse::json(f.accepted ? 200 : 409, j));
       });
-  sent_[sid] = {std::make_shared<const model::Document>(std::move(next.document)), {}, std::nullopt};
+  sent_[sid] = {std::make_shared<const model::Document>(std::move(next.document)), {}};
 }
 
 void Station::Impl::command_route(const HttpRequest& request, link::Role role, Respond respond) {
@@ -572,7 +581,7 @@ void Station::Impl::command_route(const HttpRequest& request, link::Role role, R
   if (type == link::MessageType::structure_request && mirror_.structure()) {
     return respond(HttpResponse::json(200, structure_json()));
   }
-  if (!client_) return respond(HttpResponse::error(503, "this station has no robot: it edits behaviors only"));
+  if (!client_) return respond(HttpResponse::error(503, kNoRobot));
   if (!connected_) {
     return respond(HttpResponse::error(503, "the station is not connected to the robot: " + last_link_event_));
   }

@@ -158,7 +158,8 @@ Mirror::Effect Mirror::apply(const link::Message& message) {
               name_ = m.name;
               hash_.clear();
               reset_runtime();
-              active_.insert(state_id_of("/"));  // the root is active from the start
+              active_.insert(state_id_of("/"));         // the root is active from the start
+              if (m.autonomy) autonomy_ = *m.autonomy;  // whoever started it: not a heartbeat later
               break;
             case link::StatusKind::switched:
               // B' runs from the locked state on; a snapshot says exactly what is active in it.

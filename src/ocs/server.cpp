@@ -529,12 +529,13 @@ private:
     link::Decoded decoded = link::decode(bytes, frame, limits);
     if (!decoded) {
       server_.log(Severity::warning, describe() + ": malformed message: " + decoded.error().message());
-      return reply(link::CommandFeedback{0, false, "malformed message: " + decoded.error().message()});
+      return reply(link::CommandFeedback::refuse(0, link::FeedbackCode::malformed,
+                                                 "malformed message: " + decoded.error().message()));
     }
     link::Message message = std::move(decoded).message();
     if (!link::command_id_of(message)) {
       const link::Permission permission = link::authorize(info_.role, message);
-      return reply(link::CommandFeedback{0, false, permission.reason});
+      return reply(link::CommandFeedback::refuse(0, link::FeedbackCode::unexpected, permission.reason));
     }
     server_.call(server_.callbacks_.on_message, info_, std::move(message));
   }

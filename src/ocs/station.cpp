@@ -326,7 +326,6 @@ void Station::Impl::on_robot_message(link::Message message) {
       if (it->second.document && model::behavior_id_of(model::document_hash(*it->second.document)) == st->behavior) {
         adopt_structure(it->second.document, it->second.parameters);
       }
-      if (it->second.autonomy && st->kind == link::StatusKind::started) mirror_.set_autonomy(*it->second.autonomy);
     }
   }
   server_->broadcast(annotated(shown));
@@ -347,7 +346,9 @@ void Station::Impl::answer_parked() {
 }
 
 void Station::Impl::refuse_parked(const std::string& reason) {
-  for (const Parked& p : parked_) feedback(p.session, {p.command, false, reason});
+  for (const Parked& p : parked_) {
+    feedback(p.session, link::CommandFeedback::refuse(p.command, link::FeedbackCode::unavailable, reason));
+  }
   parked_.clear();
 }
 
@@ -365,10 +366,11 @@ void Station::Impl::housekeeping() {
         continue;
       }
       feedback(p.session,
-               {p.command, false,
-                connected_ ? "the station has not attached to the robot yet: try again"
-                           : "the station is not connected to the robot" +
-                                 (last_link_event_.empty() ? std::string() : " (" + last_link_event_ + ")")});
+               link::CommandFeedback::refuse(
+                   p.command, link::FeedbackCode::unavailable,
+                   connected_ ? "the station has not attached to the robot yet: try again"
+                              : "the station is not connected to the robot" +
+                                    (last_link_event_.empty() ? std::string() : " (" + last_link_event_ + ")")));
     }
     parked_.swap(keep);
     for (auto it = waiting_.begin(); it != waiting_.end();) {
@@ -401,15 +403,18 @@ void Station::Impl::feedback(link::SessionId session, const link::CommandFeedbac
 void Station::Impl::answer_locally(link::SessionId session, CommandId command, link::MessageType type) {
   if (type == link::MessageType::structure_request) {
     const auto& s = mirror_.structure();
-    if (!s) return feedback(session, {command, false, "no behavior has run yet: there is no structure to send"});
+    if (!s) {
+      return feedback(session, link::CommandFeedback::refuse(command, link::FeedbackCode::not_running,
+                                                             "no behavior has run yet: there is no structure to send"));
+    }
     reply(session, link::Structure{command, s->behavior_id(), model::to_json(*s->document())});
-    return feedback(session, {command, true, {}});
+    return feedback(session, link::CommandFeedback::accept(command));
   }
   reply(session, mirror_.snapshot(command));
   if (mirror_.running()) {
     for (const auto& p : mirror_.pending()) reply(session, p);
   }
-  feedback(session, {command, true, {}});
+  feedback(session, link::CommandFeedback::accept(command));
 }
 
 void Station::Impl::on_client_message(const link::SessionInfo& session, link::Message message) {
@@ -418,7 +423,8 @@ void Station::Impl::on_client_message(const link::SessionInfo& session, link::Me
   if (const link::Permission permission = link::authorize(session.role, message); !permission) {
     log(Severity::info, "station: client " + session.user + " (" + std::string(link::to_string(session.role)) +
                             "): command " + std::to_string(id) + " " + permission.reason);
-    server_->send(session.id, Outgoing{link::CommandFeedback{id, false, permission.reason}, std::nullopt});
+    server_->send(session.id, Outgoing{link::CommandFeedback::refuse(id, link::FeedbackCode::role, permission.reason),
+                                       std::nullopt});
     return;
   }
   const auto admission = dedup_.admit(id);
@@ -443,13 +449,15 @@ void Station::Impl::on_client_message(const link::SessionInfo& session, link::Me
       return answer_locally(session.id, id, type);
     }
     if (!client_) {
-      return feedback(session.id, {id, false, "this station has no robot: it edits behaviors only"});
+      return feedback(session.id, link::CommandFeedback::refuse(id, link::FeedbackCode::unavailable, kNoRobot));
     }
     if (structure && connected_) return forward(session, id, std::move(message));
     parked_.push_back({session.id, id, type, Clock::now() + options_.command_timeout});
     return;
   }
-  if (!client_) return feedback(session.id, {id, false, "this station has no robot: it edits behaviors only"});
+  if (!client_) {
+    return feedback(session.id, link::CommandFeedback::refuse(id, link::FeedbackCode::unavailable, kNoRobot));
+  }
   forward(session, id, std::move(message));
 }
 
@@ -463,7 +471,6 @@ void Station::Impl::forward(const link::SessionInfo& session, CommandId command,
     if (parsed.ok()) sent_[sid].document = std::make_shared<const model::Document>(std::move(parsed.document));
   };
   if (const auto* start = std::get_if<link::Start>(&message)) {
-    sent_[sid].autonomy = start->autonomy;
     if (const auto* d = std::get_if<link::Document>(&start->revision)) remember(d->content);
   } else if (const auto* sw = std::get_if<link::Switch>(&message)) {
     if (const auto* d = std::get_if<link::Document>(&sw->revision)) {
@@ -482,7 +489,7 @@ void Station::Impl::forward(const link::SessionInfo& session, CommandId command,
     if (it == forwarded_.end()) return;
     const Forward to = it->second;
     forwarded_.erase(it);
-    feedback(to.session, {to.client_command, f.accepted, f.reason});
+    feedback(to.session, {to.client_command, f.accepted, f.reason, f.code});
   });
 }
 

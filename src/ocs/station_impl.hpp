@@ -18,6 +18,9 @@
 
 namespace tandem::ocs {
 
+/// What a station started without a robot says to anything meant for the robot.
+inline constexpr const char* kNoRobot = "this station has no robot: it edits behaviors only";
+
 class Station::Impl {
 public:
   Impl(std::shared_ptr<const StateRegistry> registry, StationOptions options);
@@ -59,12 +62,10 @@ private:
     HttpAnswer answer;
     std::optional<link::Message> reply;
   };
-  /// A version the station sent (start or switch): its structure needs no request, and the
-  /// initial autonomy level a start asked for is known before the robot's next heartbeat says it.
+  /// A version the station sent (start or switch): its structure needs no request.
   struct Sent {
     std::shared_ptr<const model::Document> document;  ///< nullptr: not known (a start by name)
     std::vector<std::pair<std::string, Value>> parameters;
-    std::optional<Autonomy> autonomy;
   };
 
   // ---- station.cpp: the robot's side ----

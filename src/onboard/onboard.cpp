@@ -43,6 +43,18 @@ link::StatusKind kind_of(engine::Status s) noexcept {
   return link::StatusKind::error;
 }
 
+/// The refusal code of a start or switch the executive refused.
+link::FeedbackCode code_of(engine::Refusal refusal) noexcept {
+  switch (refusal) {
+    case engine::Refusal::preparation: return link::FeedbackCode::invalid;
+    case engine::Refusal::busy: return link::FeedbackCode::busy;
+    case engine::Refusal::not_running: return link::FeedbackCode::not_running;
+    case engine::Refusal::switch_condition: return link::FeedbackCode::switch_condition;
+    case engine::Refusal::none: break;
+  }
+  return link::FeedbackCode::rejected;  // a report of an error without a cause: never made
+}
+
 std::vector<std::pair<std::string, Value>> pairs_of(const Value& object) {
   std::vector<std::pair<std::string, Value>> out;
   if (object.is_object()) {
@@ -250,10 +262,12 @@ public:
     }
     o_.executive_.release(std::move(replaced));
     if (!o_.server_) return;
-    o_.server_->broadcast(link::Status{kind_of(r.status), r.behavior_id, r.behavior, r.detail, r.command});
+    // started: with the level it starts with, so that every mirror has it before the next heartbeat.
+    o_.server_->broadcast(link::Status{kind_of(r.status), r.behavior_id, r.behavior, r.detail, r.command, r.autonomy});
     if (sender) {
       const bool ok = r.status == engine::Status::started || r.status == engine::Status::switched;
-      o_.server_->send(*sender, link::CommandFeedback{r.command, ok, ok ? std::string() : r.detail});
+      o_.server_->send(*sender, ok ? link::CommandFeedback::accept(r.command)
+                                   : link::CommandFeedback::refuse(r.command, code_of(r.refusal), r.detail));
     }
     if (r.status == engine::Status::error || r.status == engine::Status::failed) o_.log(Severity::warning, r.detail);
   }
@@ -335,12 +349,12 @@ void Onboard::log(Severity severity, const std::string& message) const {
   std::cerr << "[" << to_string(severity) << "] " << message << "\n";
 }
 
-void Onboard::refuse(const link::SessionInfo& session, CommandId command, std::string reason) {
-  server_->send(session.id, link::CommandFeedback{command, false, std::move(reason)});
+void Onboard::refuse(const link::SessionInfo& session, CommandId command, link::FeedbackCode code, std::string reason) {
+  server_->send(session.id, link::CommandFeedback::refuse(command, code, std::move(reason)));
 }
 
 void Onboard::accept(SessionId session, CommandId command) {
-  server_->send(session, link::CommandFeedback{command, true, {}});
+  server_->send(session, link::CommandFeedback::accept(command));
 }
 
 void Onboard::on_message(const link::SessionInfo& session, link::Message message) {
@@ -391,20 +405,24 @@ void Onboard::on_message(const link::SessionInfo& session, link::Message message
           });
         } else if constexpr (std::is_same_v<M, link::StructureRequest>) {
           const std::lock_guard lock(mutex_);
-          if (!running_) return refuse(session, id, "no behavior has run yet: there is no structure to send");
+          if (!running_)
+            return refuse(session, id, link::FeedbackCode::not_running,
+                          "no behavior has run yet: there is no structure to send");
           server_->send(session.id, link::Structure{id, running_->id, model::to_json(*running_->document)});
           accept(session.id, id);
         } else if constexpr (std::is_same_v<M, link::UserdataRequest>) {
           executive_.post([this, s = session.id, request = m](const Behavior* b) {
             if (!b || !b->running()) {
-              return server_->send(s, link::CommandFeedback{request.id, false, "no behavior is running"});
+              return server_->send(s, link::CommandFeedback::refuse(request.id, link::FeedbackCode::not_running,
+                                                                    "no behavior is running"));
             }
             std::string path = request.path;
             if (path.empty()) {
               const auto states = b->active_states();
               if (states.size() != 1) {
-                return server_->send(
-                    s, link::CommandFeedback{request.id, false, "several states are active: name the one to read"});
+                return server_->send(s,
+                                     link::CommandFeedback::refuse(request.id, link::FeedbackCode::rejected,
+                                                                   "several states are active: name the one to read"));
               }
               path = states.front()->path();
             }
@@ -413,11 +431,12 @@ void Onboard::on_message(const link::SessionInfo& session, link::Message message
               server_->send(s, link::UserdataValue{request.id, path, request.key, v != nullptr, v ? *v : Value()});
               accept(s, request.id);
             } catch (const std::exception& e) {
-              server_->send(s, link::CommandFeedback{request.id, false, e.what()});
+              server_->send(s, link::CommandFeedback::refuse(request.id, link::FeedbackCode::rejected, e.what()));
             }
           });
         } else {
-          refuse(session, id, "the robot does not take '" + std::string(link::name_of(message)) + "' messages");
+          refuse(session, id, link::FeedbackCode::unexpected,
+                 "the robot does not take '" + std::string(link::name_of(message)) + "' messages");
         }
       },
       message);
@@ -474,7 +493,7 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
     }
     if (std::holds_alternative<std::monostate>(start.revision) || std::holds_alternative<link::Patch>(start.revision)) {
       if (!base) {
-        return refuse(session, start.id,
+        return refuse(session, start.id, link::FeedbackCode::unknown_behavior,
                       "the robot has no behavior '" + start.behavior + "' in its library: send the whole document");
       }
     }
@@ -483,7 +502,7 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
     try {
       json->patch_inplace(patch->operations);
     } catch (const std::exception& e) {
-      return refuse(session, start.id,
+      return refuse(session, start.id, link::FeedbackCode::patch,
                     "the patch does not apply to the robot's version " + own_hash + " of '" + start.behavior +
                         "': " + e.what() + "; send the whole document");
     }
@@ -491,11 +510,13 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
     *json = whole->content;
   }
   model::ParseResult parsed = model::document_from_json(*json, "start of '" + start.behavior + "'");
-  if (!parsed.ok()) return refuse(session, start.id, "the document is not valid: " + first_errors(parsed.diagnostics));
+  if (!parsed.ok())
+    return refuse(session, start.id, link::FeedbackCode::invalid,
+                  "the document is not valid: " + first_errors(parsed.diagnostics));
   Version v;
   v.hash = model::document_hash(parsed.document);
   if (!start.hash.empty() && v.hash != start.hash) {
-    return refuse(session, start.id,
+    return refuse(session, start.id, link::FeedbackCode::version,
                   "version mismatch: the document the robot has (or built from the patch) is " + v.hash + ", not " +
                       start.hash + "; send a patch against " + own_hash + " or the whole document");
   }
@@ -503,7 +524,7 @@ void Onboard::on_start(const link::SessionInfo& session, const link::Start& star
   try {
     v.parameters = model::resolve_behavior_parameters(parsed.document, pairs_of(start.parameters));
   } catch (const std::exception& e) {
-    return refuse(session, start.id, e.what());
+    return refuse(session, start.id, link::FeedbackCode::parameters, e.what());
   }
   v.document = std::make_shared<const model::Document>(std::move(parsed.document));
   keep_json(*json, *v.document);
@@ -524,12 +545,13 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
   Version running;
   {
     const std::lock_guard lock(mutex_);
-    if (!running_) return refuse(session, request.id, "switch refused: no behavior runs");
+    if (!running_)
+      return refuse(session, request.id, link::FeedbackCode::not_running, "switch refused: no behavior runs");
     running = *running_;
     running_->json.reset();  // taken: patched below, it becomes the next version's JSON
   }
   if (request.base != 0 && request.base != running.id) {
-    return refuse(session, request.id,
+    return refuse(session, request.id, link::FeedbackCode::version,
                   "switch refused: the new version was made against behavior " + std::to_string(request.base) +
                       ", but " + std::to_string(running.id) + " runs; attach and edit the running version");
   }
@@ -542,20 +564,21 @@ void Onboard::on_switch(const link::SessionInfo& session, const link::Switch& re
     try {
       json->patch_inplace(patch->operations);
     } catch (const std::exception& e) {
-      return refuse(session, request.id, std::string("switch refused: the patch does not apply: ") + e.what());
+      return refuse(session, request.id, link::FeedbackCode::patch,
+                    std::string("switch refused: the patch does not apply: ") + e.what());
     }
   } else {
     json = std::make_shared<Value>(std::get<link::Document>(request.revision).content);
   }
   model::ParseResult parsed = model::document_from_json(*json, "switch of '" + running.document->name + "'");
   if (!parsed.ok()) {
-    return refuse(session, request.id,
+    return refuse(session, request.id, link::FeedbackCode::invalid,
                   "switch refused: the new version is not valid: " + first_errors(parsed.diagnostics));
   }
   Version next;
   next.hash = model::document_hash(parsed.document);
   if (!request.hash.empty() && next.hash != request.hash) {
-    return refuse(session, request.id,
+    return refuse(session, request.id, link::FeedbackCode::version,
                   "switch refused: the robot built version " + next.hash + " from the patch, not " + request.hash);
   }
   next.id = model::behavior_id_of(next.hash);

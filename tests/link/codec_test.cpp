@@ -30,6 +30,10 @@ TEST_P(Codec, EveryMessageSurvivesARoundTrip) {
 TEST_P(Codec, DefaultMessagesOfCommandsNeedAnId) {
   for (const MessageType type : all_message_types()) {
     Message m = make_message(type);
+    if (type == MessageType::feedback) {
+      // Refused by default, without a code: which a decoder refuses (RefusalCodesAreChecked).
+      m = CommandFeedback::accept(0);
+    }
     const bool command = command_id_of(m).has_value();
     const Decoded d = decode(encode(m, GetParam()), GetParam());
     EXPECT_EQ(d.ok(), !command) << name_of(type);
@@ -57,6 +61,28 @@ TEST_P(Codec, InvalidUtf8InTextsNeverBreaksTheEncoder) {
   const auto& text = std::get<LogLine>(d.message()).text;
   EXPECT_NE(text.find("motor"), std::string::npos);
   EXPECT_NE(text.find("stalled"), std::string::npos);
+}
+
+TEST_P(Codec, EveryRefusalCodeSurvivesARoundTrip) {
+  // Every code there is, by number: the names, the parser and the decoder's range agree.
+  for (std::uint8_t n = 1; n <= static_cast<std::uint8_t>(FeedbackCode::unavailable); ++n) {
+    const auto code = static_cast<FeedbackCode>(n);
+    EXPECT_NE(to_string(code), "unknown") << int{n};
+    EXPECT_EQ(parse_feedback_code(to_string(code)), code);
+    const Message m = CommandFeedback::refuse(40 + n, code, "why, in words");
+    EXPECT_EQ(decoded(encode(m, GetParam()), GetParam()), m) << to_string(code);
+  }
+  EXPECT_EQ(to_string(static_cast<FeedbackCode>(14)), "unknown");
+  EXPECT_FALSE(parse_feedback_code("unknown").has_value());
+}
+
+TEST_P(Codec, StartedCarriesTheAutonomyLevelOtherStatusesNone) {
+  for (const auto level : {Autonomy::off, Autonomy::low, Autonomy::high, Autonomy::full}) {
+    const Message started = Status{StatusKind::started, 5, "patrol", "", 3, level};
+    EXPECT_EQ(decoded(encode(started, GetParam()), GetParam()), started);
+  }
+  const Message finished = Status{StatusKind::finished, 5, "patrol", "done", 0, std::nullopt};
+  EXPECT_EQ(decoded(encode(finished, GetParam()), GetParam()), finished);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEncodings, Codec, ::testing::Values(Encoding::json, Encoding::msgpack),
@@ -137,6 +163,21 @@ TEST(Json, EnumerationsAreReadByNameOrNumber) {
   ASSERT_FALSE(wrong.ok());
   EXPECT_EQ(wrong.error().where, "autonomy.level");
   EXPECT_NE(wrong.error().what.find("off, low, high, full"), std::string::npos);
+}
+
+TEST(Json, RefusalCodesAreNames) {
+  const Value j = to_json(CommandFeedback::refuse(4, FeedbackCode::switch_condition, "switch refused [locked]"));
+  EXPECT_EQ(j["code"], "switch_condition");
+  EXPECT_EQ(to_json(CommandFeedback::accept(4))["code"], "none");
+  EXPECT_EQ(to_json(Status{StatusKind::started, 1, "b", "", 2, Autonomy::low})["autonomy"], "low");
+  EXPECT_FALSE(to_json(Status{StatusKind::ready, 0, "", "", 0, std::nullopt}).contains("autonomy"));
+}
+
+TEST(MessagePack, RefusalCodeIsTheLastElementOfFeedback) {
+  EXPECT_EQ(Value::from_msgpack(encode(CommandFeedback::refuse(3, FeedbackCode::version, "v"), Encoding::msgpack)),
+            (Value::array({static_cast<int>(MessageType::feedback), 3, false, "v", 6})));
+  EXPECT_EQ(Value::from_msgpack(encode(Status{StatusKind::started, 9, "b", "", 3, Autonomy::full}, Encoding::msgpack)),
+            (Value::array({static_cast<int>(MessageType::status), 1, 9, "b", "", 3, 3})));
 }
 
 TEST(Json, UnknownFieldsAreIgnored) {

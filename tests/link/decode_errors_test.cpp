@@ -74,7 +74,7 @@ TEST(DecodeErrors, WrongTypesNameTheField) {
   const DecodeError fraction = error_of(R"({"type": "transition", "state": 1.5})", Encoding::json);
   EXPECT_EQ(fraction.message(), "transition.state: expected an unsigned integer, got a number");
   const DecodeError flag =
-      error_of(msgpack(Value::array({tag(MessageType::feedback), 3, "yes", ""})), Encoding::msgpack);
+      error_of(msgpack(Value::array({tag(MessageType::feedback), 3, "yes", "", 0})), Encoding::msgpack);
   EXPECT_EQ(flag.message(), "feedback.accepted (element 2): expected a bool, got a text");
   const DecodeError level = error_of(msgpack(Value::array({tag(MessageType::autonomy), 3, 9})), Encoding::msgpack);
   EXPECT_EQ(level.message(), "autonomy.level (element 2): expected an autonomy level (off, low, high, full), got 9");
@@ -82,6 +82,38 @@ TEST(DecodeErrors, WrongTypesNameTheField) {
   EXPECT_EQ(ids.where, "snapshot.active[1]");
   const DecodeError parameters = error_of(R"({"type": "start", "id": 1, "parameters": [1, 2]})", Encoding::json);
   EXPECT_EQ(parameters.message(), "start.parameters: expected a map of parameter values, got a list");
+}
+
+TEST(DecodeErrors, RefusalCodesAreChecked) {
+  const auto feedback = [](const Value& code, bool accepted = false) {
+    return msgpack(Value::array({tag(MessageType::feedback), 3, accepted, "why", code}));
+  };
+  EXPECT_EQ(error_of(feedback(14), Encoding::msgpack).message(),
+            "feedback.code (element 4): expected a refusal code (none, malformed, unexpected, role, unknown_behavior, "
+            "patch, version, invalid, parameters, busy, not_running, switch_condition, rejected, unavailable), got 14");
+  EXPECT_EQ(error_of(feedback("sometimes"), Encoding::msgpack).where, "feedback.code (element 4)");
+  EXPECT_EQ(error_of(feedback(-1), Encoding::msgpack).where, "feedback.code (element 4)");
+  EXPECT_EQ(error_of(feedback(Value::array()), Encoding::msgpack).message(),
+            "feedback.code (element 4): expected a refusal code (none, malformed, unexpected, role, unknown_behavior, "
+            "patch, version, invalid, parameters, busy, not_running, switch_condition, rejected, unavailable), got a "
+            "list");
+  EXPECT_EQ(error_of(feedback(0), Encoding::msgpack).message(),
+            "feedback.code: a refused command needs a refusal code (docs/protocol.md, \"Refusal codes\")");
+  EXPECT_EQ(error_of(feedback(6, true), Encoding::msgpack).message(),
+            "feedback.code: an accepted command has no refusal code, got \"version\"");
+  EXPECT_EQ(error_of(msgpack(Value::array({tag(MessageType::feedback), 3, false, "why"})), Encoding::msgpack).message(),
+            "feedback.code (element 4): missing")
+      << "a robot of protocol version 1 sends no code";
+  EXPECT_EQ(
+      error_of(R"({"type": "feedback", "command": 3, "accepted": false, "code": "whole_document"})", Encoding::json)
+          .message(),
+      "feedback.code: expected a refusal code (none, malformed, unexpected, role, unknown_behavior, patch, "
+      "version, invalid, parameters, busy, not_running, switch_condition, rejected, unavailable), got "
+      "\"whole_document\"");
+  EXPECT_EQ(error_of(R"({"type": "feedback", "command": 3, "accepted": false, "reason": "r"})", Encoding::json).where,
+            "feedback.code");
+  EXPECT_EQ(error_of(R"({"type": "status", "status": "started", "autonomy": "most"})", Encoding::json).message(),
+            "status.autonomy: expected an autonomy level (off, low, high, full), got \"most\"");
 }
 
 TEST(DecodeErrors, MissingElements) {

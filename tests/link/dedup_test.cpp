@@ -16,7 +16,7 @@ TEST(Deduplicator, AppliesOnceAndRepeatsTheFeedback) {
   EXPECT_EQ(dedup.admit(7).verdict, Verdict::fresh);
   EXPECT_EQ(dedup.admit(7).verdict, Verdict::pending) << "a copy while the command is being applied";
   EXPECT_FALSE(dedup.feedback_of(7).has_value());
-  const CommandFeedback refused{7, false, "no such outcome"};
+  const auto refused = CommandFeedback::refuse(7, FeedbackCode::rejected, "no such outcome");
   dedup.complete(refused);
   for (int copy = 0; copy < 3; ++copy) {
     const auto again = dedup.admit(7);
@@ -30,7 +30,7 @@ TEST(Deduplicator, AppliesOnceAndRepeatsTheFeedback) {
 
 TEST(Deduplicator, RemembersFeedbackOfCommandsItNeverAdmitted) {
   Deduplicator dedup;
-  dedup.complete({5, true, ""});
+  dedup.complete(CommandFeedback::accept(5));
   const auto a = dedup.admit(5);
   EXPECT_EQ(a.verdict, Verdict::answered);
   EXPECT_TRUE(a.feedback->accepted);
@@ -41,7 +41,7 @@ TEST(Deduplicator, ForgetsTheOldestFirst) {
   EXPECT_EQ(dedup.capacity(), 3u);
   for (CommandId id = 1; id <= 3; ++id) {
     ASSERT_EQ(dedup.admit(id).verdict, Verdict::fresh);
-    dedup.complete({id, true, ""});
+    dedup.complete(CommandFeedback::accept(id));
   }
   EXPECT_EQ(dedup.admit(4).verdict, Verdict::fresh);
   EXPECT_EQ(dedup.size(), 3u);
@@ -55,8 +55,8 @@ TEST(Deduplicator, ForgetsTheOldestFirst) {
 TEST(Deduplicator, CompletingTwiceKeepsTheLatestFeedback) {
   Deduplicator dedup;
   (void)dedup.admit(1);
-  dedup.complete({1, false, "first"});
-  dedup.complete({1, false, "second"});
+  dedup.complete(CommandFeedback::refuse(1, FeedbackCode::rejected, "first"));
+  dedup.complete(CommandFeedback::refuse(1, FeedbackCode::rejected, "second"));
   EXPECT_EQ(dedup.feedback_of(1)->reason, "second");
   EXPECT_EQ(dedup.size(), 1u);
 }
@@ -72,7 +72,7 @@ TEST(Deduplicator, ManyThreadsAdmitEachIdOnce) {
       for (CommandId id = 1; id <= kIds; ++id) {
         if (dedup.admit(id).verdict == Verdict::fresh) {
           fresh[static_cast<std::size_t>(t)].push_back(id);
-          dedup.complete({id, true, ""});
+          dedup.complete(CommandFeedback::accept(id));
         }
       }
     });

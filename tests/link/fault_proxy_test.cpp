@@ -53,7 +53,7 @@ TEST(FaultProxy, PassesEverythingWhenCalm) {
   ServerProbe server_probe;
   WebSocketServer* server_ptr = nullptr;
   server_probe.on_message = [&](const SessionInfo& s, const Message& m) {
-    server_ptr->send(s.id, CommandFeedback{*command_id_of(m), true, ""});
+    server_ptr->send(s.id, CommandFeedback::accept(*command_id_of(m)));
   };
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   server_ptr = &server;
@@ -83,7 +83,7 @@ TEST(FaultProxy, NoCommandIsLostOrAppliedTwice) {
       const std::lock_guard lock(mutex);
       ++applied[id];
     }
-    server_ptr->send(s.id, CommandFeedback{id, true, "applied " + std::to_string(id)});
+    server_ptr->send(s.id, CommandFeedback::accept(id, "applied " + std::to_string(id)));
   };
   auto server_options = testing::server_options();
   server_options.hello_timeout = 2s;

@@ -106,7 +106,7 @@ TEST(Message, EventsBecomeCompactMessages) {
   e.command = 55;
   e.accepted = false;
   e.message = "no such outcome";
-  EXPECT_EQ(message_of(e), Message(CommandFeedback{55, false, "no such outcome"}));
+  EXPECT_EQ(message_of(e), Message(CommandFeedback::refuse(55, FeedbackCode::rejected, "no such outcome")));
 
   e = Event{};
   e.kind = EventKind::behavior_failed;

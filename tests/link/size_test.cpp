@@ -71,10 +71,13 @@ TEST(Bandwidth, EveryEventMessageHasAFixedWorstCase) {
   EXPECT_EQ(size_of(Paused{}), 2u);
   EXPECT_EQ(size_of(Resumed{}), 2u);
   EXPECT_EQ(size_of(AutonomyChanged{Autonomy::full}), 3u);
-  EXPECT_EQ(size_of(CommandFeedback{client_id, true, ""}), 13u) << "accepted: no reason";
-  EXPECT_EQ(size_of(CommandFeedback{7, true, ""}), 5u);
+  EXPECT_EQ(size_of(CommandFeedback::accept(client_id)), 14u) << "accepted: no reason, code none";
+  EXPECT_EQ(size_of(CommandFeedback::accept(7)), 6u);
+  EXPECT_EQ(size_of(CommandFeedback::refuse(7, FeedbackCode::unavailable, "")), 6u) << "every code: one byte";
   EXPECT_EQ(size_of(LogLine{Severity::info, kWorstId, ""}), 9u) << "plus the text";
-  EXPECT_EQ(size_of(Status{StatusKind::running, kWorstId, "", "", 0}), 11u) << "plus name and detail";
+  EXPECT_EQ(size_of(Status{StatusKind::running, kWorstId, "", "", 0, std::nullopt}), 12u) << "plus name and detail";
+  EXPECT_EQ(size_of(Status{StatusKind::started, kWorstId, "", "", 0, Autonomy::full}), 12u)
+      << "started: the level in the byte others leave nil";
   // Operator -> robot: commands are rare, but small too.
   EXPECT_EQ(size_of(SetAutonomy{client_id, {Autonomy::high}}), 12u);
   EXPECT_EQ(size_of(Confirm{client_id, {"", ""}}), 13u) << "plus the path and outcome";
@@ -108,14 +111,14 @@ TEST(Bandwidth, TheTableOfTheProtocolDocument) {
       {Switch{id, kWorstId, Document{Value::object()}, ""}, 18},
       {Welcome{protocol_version, Role::supervisor, "", 1}, 6},
       {Refusal{RefusalCode::token, ""}, 4},
-      {Status{StatusKind::finished, kWorstId, "", "", 0}, 11},
+      {Status{StatusKind::finished, kWorstId, "", "", 0, std::nullopt}, 12},
       {Heartbeat{kWorstId, kWorstId, Autonomy::full}, 13},
       {Transition{kWorstId, 127}, 8},
       {Entered{kWorstId}, 7},
       {OutcomeRequest{kWorstId, 127, Autonomy::full}, 9},
       {RequestWithdrawn{kWorstId}, 7},
       {OutcomeHeld{kWorstId, 127}, 8},
-      {CommandFeedback{id, true, ""}, 13},
+      {CommandFeedback::accept(id), 14},
       {LogLine{Severity::info, kWorstId, ""}, 9},
       {InputRequest{kWorstId, nullptr}, 8},
       {Structure{id, kWorstId, nullptr}, 17},

@@ -106,7 +106,7 @@ TEST(WebSocket, CommandsTravelAndFeedbackComesBack) {
   ServerProbe server_probe;
   WebSocketServer* server_ptr = nullptr;
   server_probe.on_message = [&](const SessionInfo& s, const Message& m) {
-    server_ptr->send(s.id, CommandFeedback{*command_id_of(m), true, ""});
+    server_ptr->send(s.id, CommandFeedback::accept(*command_id_of(m)));
   };
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   server_ptr = &server;
@@ -295,15 +295,19 @@ TEST(WebSocket, TheFirstMessageMustBeAValidHelloOfThisVersion) {
       refusal_of(Opcode::binary, encode(Hello{99, kOperatorToken, "old", Encoding::msgpack}, Encoding::msgpack));
   ASSERT_TRUE(version.has_value());
   EXPECT_EQ(version->code, RefusalCode::version);
-  EXPECT_EQ(version->reason, "protocol version 99 is not spoken here; this robot speaks version 1");
+  EXPECT_EQ(version->reason, "protocol version 99 is not spoken here; this robot speaks version 2");
+  const auto first_version =
+      refusal_of(Opcode::binary, encode(Hello{1, kOperatorToken, "old", Encoding::msgpack}, Encoding::msgpack));
+  ASSERT_TRUE(first_version.has_value());
+  EXPECT_EQ(first_version->code, RefusalCode::version) << "version 1 reads no refusal codes";
 
-  const auto no_token =
-      refusal_of(Opcode::binary, encode(Hello{1, "", "anonymous", Encoding::msgpack}, Encoding::msgpack));
+  const auto no_token = refusal_of(
+      Opcode::binary, encode(Hello{protocol_version, "", "anonymous", Encoding::msgpack}, Encoding::msgpack));
   ASSERT_TRUE(no_token.has_value());
   EXPECT_EQ(no_token->code, RefusalCode::token);
   EXPECT_EQ(no_token->reason, "no token given");
 
-  EXPECT_EQ(server.stats().handshakes_refused, 4u);
+  EXPECT_EQ(server.stats().handshakes_refused, 5u);
   EXPECT_EQ(server_probe.opened.total(), 0u);
 }
 
@@ -322,7 +326,7 @@ TEST(WebSocket, ADuplicateCommandIsAppliedOnceAndAnsweredAlike) {
   EXPECT_EQ(first->second, Message(Force{77, {"done", "/patrol/go"}}));
   ASSERT_TRUE(eventually([&] { return server.stats().duplicates_dropped == 1; }));
 
-  const CommandFeedback feedback{77, false, "refused: /patrol/go has no outcome \"done\""};
+  const auto feedback = CommandFeedback::refuse(77, FeedbackCode::rejected, "/patrol/go has no outcome \"done\"");
   server.send(first->first.id, feedback);
   EXPECT_EQ(decoded(ws.receive()), Message(feedback));
 
@@ -377,7 +381,7 @@ TEST(WebSocket, TheClientSendsAgainAfterAReconnectAndTheRobotAppliesOnce) {
   server.close(received->first.id, "maintenance");
   ASSERT_TRUE(probe.disconnected.pop().has_value());
   ASSERT_TRUE(probe.connected.pop().has_value()) << "reconnected";
-  server.send(received->first.id, CommandFeedback{id, true, ""});  // to the old session: lost, but remembered
+  server.send(received->first.id, CommandFeedback::accept(id));  // to the old session: lost, but remembered
 
   ASSERT_TRUE(eventually([&] { return answers == 1; }));
   EXPECT_EQ(client.outstanding(), 0u);
@@ -507,7 +511,7 @@ TEST(WebSocket, ClientsSendWhatTheyQueuedBeforeConnecting) {
   ServerProbe server_probe;
   WebSocketServer* server_ptr = nullptr;
   server_probe.on_message = [&](const SessionInfo& s, const Message& m) {
-    server_ptr->send(s.id, CommandFeedback{*command_id_of(m), true, ""});
+    server_ptr->send(s.id, CommandFeedback::accept(*command_id_of(m)));
   };
   WebSocketServer server(testing::server_options(), server_probe.callbacks());
   server_ptr = &server;

@@ -346,11 +346,14 @@ TEST(Station, AStartSendsTheWholeDocumentWhenTheRobotsVersionIsNotKnownOrNotTheO
     std::string copy;     // what the station believes the robot has
     std::string edited;   // the station's library
     const char* refusal;  // how the robot refuses the patch
+    const char* code;     // and its code, which the station decides on
   };
   const std::vector<Case> cases = {
-      {"another hash", described, with(described, "format: 1\n", "format: 1\nauthor: Station\n"), "version mismatch"},
+      {"another hash", described, with(described, "format: 1\n", "format: 1\nauthor: Station\n"), "version mismatch",
+       "(version: "},
       {"a patch that does not apply", kPatrolLonger,
-       with(with(kPatrolLonger, "name: extra", "name: spare"), "{next: extra}", "{next: spare}"), "does not apply"},
+       with(with(kPatrolLonger, "name: extra", "name: spare"), "{next: extra}", "{next: spare}"), "does not apply",
+       "(patch: "},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
@@ -364,9 +367,11 @@ TEST(Station, AStartSendsTheWholeDocumentWhenTheRobotsVersionIsNotKnownOrNotTheO
     const auto r = http_json(station.port(), "POST", "/api/start", kSupervisorToken, {{"file", "patrol.yaml"}});
     ASSERT_EQ(r.status, 200) << r.body;
     EXPECT_EQ(r.json()["accepted"], true) << r.body;
+    EXPECT_EQ(r.json()["code"], "none");
     EXPECT_EQ(r.json()["retried"], true);
     EXPECT_EQ(r.json()["sent"], "document");
     EXPECT_TRUE(station.log.contains(c.refusal)) << station.log.text();
+    EXPECT_TRUE(station.log.contains(c.code)) << "the code it decided on: " << station.log.text();
     EXPECT_TRUE(station.log.contains("sending the whole document")) << station.log.text();
     ASSERT_TRUE(mirrors(station, *site.robot));
     EXPECT_EQ(station->mirror()["hash"], model::document_hash(model::parse_document(c.edited).document));
@@ -389,7 +394,56 @@ TEST(Station, AStartSendsTheWholeDocumentWhenTheRobotsVersionIsNotKnownOrNotTheO
   EXPECT_EQ(r.json()["retried"], false);
   EXPECT_EQ(r.json()["sent"], "patch");
   EXPECT_NE(r.json()["reason"].get<std::string>().find("speed"), std::string::npos) << r.body;
+  EXPECT_EQ(r.json()["code"], "parameters");
   EXPECT_FALSE(station.log.contains("sending the whole document"));
+
+  // Nor is one whose words happen to ask for the whole document: the code decides, not the words.
+  const auto words = http_json(station.port(), "POST", "/api/start", kSupervisorToken,
+                               {{"file", "patrol.yaml"}, {"parameters", {{"send the whole document", 1}}}});
+  EXPECT_EQ(words.status, 409) << words.body;
+  EXPECT_EQ(words.json()["code"], "parameters");
+  EXPECT_NE(words.json()["reason"].get<std::string>().find("the whole document"), std::string::npos) << words.body;
+  EXPECT_EQ(words.json()["retried"], false);
+  EXPECT_FALSE(station.log.contains("sending the whole document")) << station.log.text();
+}
+
+TEST(Station, AStartByAnotherClientShowsItsAutonomyLevelAtOnce) {
+  // A heartbeat too slow to matter: only the started status can tell the mirror the level.
+  TempDir dir;
+  write_text(dir / "robot/patrol.yaml", kPatrol);
+  std::filesystem::create_directories(dir / "station");
+  Robot robot(dir / "robot", 0, std::chrono::milliseconds(60000));
+  StationUnderTest station(station_options(robot.port(), dir / "station"));
+  ASSERT_TRUE(station.wait_in_sync());
+  JsonClient browser(station.port(), kObserverToken);  // a client of the station
+  ASSERT_EQ(browser.welcome()["type"], "welcome");
+  Client other(robot.port(), kSupervisorToken);  // another client, on the robot itself
+
+  const auto start = [&](std::optional<Autonomy> level) {
+    link::Start s;
+    s.behavior = "Patrol";
+    s.autonomy = level;
+    ASSERT_TRUE(other.accepted(std::move(s)));
+  };
+  const auto started = [&] {
+    return browser.next_where([](const Value& v) { return v["type"] == "status" && v["status"] == "started"; });
+  };
+  const auto stop = [&] {
+    ASSERT_TRUE(other.accepted(link::Preempt{}));
+    ASSERT_TRUE(eventually([&] { return station->mirror()["running"] == false; }));
+  };
+  for (const auto& [level, shown] :
+       {std::pair{std::optional<Autonomy>(Autonomy::low), "low"},
+        std::pair{std::optional<Autonomy>(Autonomy::full), "full"}, std::pair{std::optional<Autonomy>(), "high"}}) {
+    SCOPED_TRACE(shown);
+    ASSERT_NO_FATAL_FAILURE(start(level));
+    const auto status = started();
+    ASSERT_TRUE(status);
+    EXPECT_EQ((*status)["autonomy"], shown) << status->dump();
+    // The station took it into its mirror before it told its clients.
+    EXPECT_EQ(station->mirror()["autonomy"], shown) << station->mirror().dump();
+    ASSERT_NO_FATAL_FAILURE(stop());
+  }
 }
 
 TEST(Station, ABrokenClientMessageGetsAClearErrorAndNothingIsLost) {
@@ -421,7 +475,8 @@ TEST(Station, ABrokenClientMessageGetsAClearErrorAndNothingIsLost) {
   reason = error_for([&] { browser.send(Value{{"type", "transition"}, {"state", 1}, {"outcome", 0}}); });
   EXPECT_NE(reason.find("transition"), std::string::npos) << reason;
   reason = error_for([&] {
-    browser.send(Value{{"type", "hello"}, {"version", 1}, {"token", kSupervisorToken}, {"encoding", "json"}});
+    browser.send(Value{
+        {"type", "hello"}, {"version", link::protocol_version}, {"token", kSupervisorToken}, {"encoding", "json"}});
   });
   EXPECT_NE(reason.find("hello"), std::string::npos) << reason;  // no second hello: the role stays
   EXPECT_TRUE(station.log.contains("malformed message"));
@@ -455,14 +510,16 @@ TEST(Station, AWrongTokenOrAWrongFirstMessageIsRefusedAndTheStationGoesOn) {
     const char* says;
   };
   const std::vector<Case> cases = {
-      {R"({"type": "hello", "version": 1, "token": "nobody-has-this-token-1234", "encoding": "json"})", "token",
+      {R"({"type": "hello", "version": 2, "token": "nobody-has-this-token-1234", "encoding": "json"})", "token",
        "unknown token"},
-      {R"({"type": "hello", "version": 1, "token": "", "encoding": "json"})", "token", "no token"},
-      {R"({"type": "hello", "version": 1, "encoding": "json"})", "malformed", "hello.token: missing"},
+      {R"({"type": "hello", "version": 2, "token": "", "encoding": "json"})", "token", "no token"},
+      {R"({"type": "hello", "version": 2, "encoding": "json"})", "malformed", "hello.token: missing"},
       {R"({"type": "hello", "version": 7, "token": ")" + kOperatorToken + R"(", "encoding": "json"})", "version",
        "version 7"},
+      {R"({"type": "hello", "version": 1, "token": ")" + kOperatorToken + R"(", "encoding": "json"})", "version",
+       "version 1 is not spoken here"},
       {R"({"type": "attach", "id": 1})", "not_hello", "must be hello"},
-      {R"({"type": "hello", "version": 1, "tok)", "malformed", "first message is broken"},
+      {R"({"type": "hello", "version": 2, "tok)", "malformed", "first message is broken"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.first);

@@ -81,6 +81,7 @@ TEST_F(OnboardTest, ForceWorksWithoutRequestAndRefusesUnknownOutcomes) {
   auto f = op->command(link::Force{0, {"no_such_outcome", ""}});
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("no_such_outcome"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::rejected) << "the behavior's own refusal";
   f = op->command(link::Force{0, {"done", "/nowhere"}});
   EXPECT_FALSE(f.accepted);
 

@@ -44,10 +44,12 @@ expect 0 observer status
 contains "no behavior runs"
 expect 1 observer start "Ask Then Hold"
 contains "an observer commands nothing"
+contains "[role]"
 expect 1 operator start "Ask Then Hold"
 contains "needs the supervisor role"
 expect 1 supervisor start "No Such Behavior"
 contains "send the whole document"
+contains "[unknown_behavior]"
 
 # ---- start, the autonomy gate, confirm, userdata, force ------------------------------------------
 
@@ -77,6 +79,7 @@ grep -q "Goodbye from the new version" "$work/edits/hello_world.yaml" || fail "t
 
 expect 1 supervisor switch "$work/edits/hello_world.yaml"
 contains "[lock]"
+contains "[switch_condition]"
 expect 1 operator lock /wait
 contains "needs the supervisor role"
 expect 0 supervisor lock /wait

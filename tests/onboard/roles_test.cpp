@@ -48,6 +48,7 @@ TEST_F(OnboardTest, ObserverSeesEverythingAndCommandsNothing) {
     const auto f = observer->command(message);
     EXPECT_FALSE(f.accepted) << name;
     EXPECT_NE(f.reason.find("an observer commands nothing"), std::string::npos) << name << ": " << f.reason;
+    EXPECT_EQ(f.code, link::FeedbackCode::role) << name;
     EXPECT_NE(f.reason.find("\"" + name + "\""), std::string::npos) << name << ": " << f.reason;
   }
   // It may look: attach, structure and userdata are its to ask.
@@ -79,6 +80,7 @@ TEST_F(OnboardTest, OperatorMayNotStartLockOrSwitch) {
   f = op->command(link::Lock{0, {"/count"}});
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("\"lock\" needs the supervisor role"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::role);
 
   ASSERT_TRUE(supervisor->command(link::Lock{0, {"/count"}}).accepted);
   const auto structure = supervisor->structure();

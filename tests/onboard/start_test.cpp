@@ -34,6 +34,7 @@ TEST_F(OnboardTest, StartsItsOwnVersionByName) {
   EXPECT_EQ(started->name, "Counting");
   EXPECT_EQ(started->behavior, model::behavior_id_of(hash));
   EXPECT_EQ(started->command, f.command);
+  EXPECT_EQ(started->autonomy, Autonomy::high) << "the level it starts with: the robot's default";
   ASSERT_TRUE(op->wait_for<link::Entered>(entered("/count"), from));
 
   const auto snap = op->attach();
@@ -55,6 +56,10 @@ TEST_F(OnboardTest, StartsByNameWithoutHashWithParametersAndAutonomy) {
   start.autonomy = Autonomy::low;
   const auto f = op->command(start);
   ASSERT_TRUE(f.accepted) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::none);
+  const auto began = op->status(StatusKind::started, from);
+  ASSERT_TRUE(began);
+  EXPECT_EQ(began->autonomy, Autonomy::low) << "the level the start asked for";
   const auto log = op->wait_for<link::LogLine>(
       [](const link::LogLine& l) { return l.text.find("Hi from the test") != std::string::npos; }, from);
   ASSERT_TRUE(log) << "the parameter reached the Log state";
@@ -137,6 +142,7 @@ TEST_F(OnboardTest, WrongHashIsRefusedAndNothingStarts) {
   auto f = op->command(by_name);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("version mismatch"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::version);
   EXPECT_NE(f.reason.find("0123456789abcdef"), std::string::npos) << "names the hash wanted: " << f.reason;
   EXPECT_NE(f.reason.find(hash_of(own)), std::string::npos) << "names the robot's version: " << f.reason;
 
@@ -148,6 +154,7 @@ TEST_F(OnboardTest, WrongHashIsRefusedAndNothingStarts) {
   f = op->command(patched);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("version mismatch"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::version);
 
   // A whole document that is not the one the hash names.
   link::Start whole;
@@ -157,6 +164,7 @@ TEST_F(OnboardTest, WrongHashIsRefusedAndNothingStarts) {
   f = op->command(whole);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("version mismatch"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::version);
 
   const auto snap = op->attach();
   ASSERT_TRUE(snap);
@@ -174,6 +182,7 @@ TEST_F(OnboardTest, StartsTheRobotCannotServeAreRefusedWithTheReason) {
   auto f = op->command(unknown);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("send the whole document"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::unknown_behavior);
 
   link::Start bad_patch;
   bad_patch.behavior = "Counting";
@@ -181,6 +190,7 @@ TEST_F(OnboardTest, StartsTheRobotCannotServeAreRefusedWithTheReason) {
   f = op->command(bad_patch);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("the patch does not apply"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::patch);
 
   link::Start inconsistent;
   inconsistent.behavior = "Counting";
@@ -191,6 +201,14 @@ TEST_F(OnboardTest, StartsTheRobotCannotServeAreRefusedWithTheReason) {
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("consistency check"), std::string::npos) << f.reason;
   EXPECT_NE(f.reason.find("nowhere"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::invalid) << "found by the worker's check, reported by the executive";
+
+  Value unreadable = json_of(kCounting);
+  unreadable["root"] = 7;
+  inconsistent.revision = link::Document{unreadable};
+  f = op->command(inconsistent);
+  EXPECT_FALSE(f.accepted);
+  EXPECT_EQ(f.code, link::FeedbackCode::invalid) << f.reason;
 
   link::Start bad_parameter;
   bad_parameter.behavior = "Hello World";
@@ -198,6 +216,7 @@ TEST_F(OnboardTest, StartsTheRobotCannotServeAreRefusedWithTheReason) {
   f = op->command(bad_parameter);
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("no_such_parameter"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::parameters);
 
   const auto snap = op->attach();
   ASSERT_TRUE(snap);
@@ -211,6 +230,7 @@ TEST_F(OnboardTest, SecondStartWhileOneRunsIsRefusedAndTheFirstGoesOn) {
   const auto f = op->start("Waiting");
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("preempt it first"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::busy);
   const auto snap = op->attach();
   ASSERT_TRUE(snap);
   EXPECT_EQ(snap->name, "Counting");

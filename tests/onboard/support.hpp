@@ -325,7 +325,8 @@ public:
     auto answer = done->get_future();
     const CommandId id =
         client_->send(std::move(message), [done](const link::CommandFeedback& f) { done->set_value(f); });
-    if (answer.wait_for(kPatience) != std::future_status::ready) return {id, false, "no feedback"};
+    if (answer.wait_for(kPatience) != std::future_status::ready)
+      return link::CommandFeedback::refuse(id, link::FeedbackCode::unavailable, "no feedback");
     return answer.get();
   }
 

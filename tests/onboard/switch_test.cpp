@@ -44,12 +44,13 @@ protected:
   [[nodiscard]] link::Switch switch_to(const Value& next) const {
     return link::Switch{0, running.behavior, link::Patch{Value::diff(structure, next)}, hash_of(next)};
   }
-  /// Sends `request`, expects it refused with every one of `reasons` in the feedback, and B running
+  /// Sends `request`, expects it refused with `code` and every one of `reasons` in the feedback, and B running
   /// as before: the same version, the Counter active, counting on with the same object.
-  void expect_refused(link::Switch request, const std::vector<std::string>& reasons) {
+  void expect_refused(link::Switch request, link::FeedbackCode code, const std::vector<std::string>& reasons) {
     const auto from = op->mark();
     const auto f = op->command(std::move(request));
     EXPECT_FALSE(f.accepted);
+    EXPECT_EQ(f.code, code) << link::to_string(f.code) << ": " << f.reason;
     for (const auto& r : reasons) EXPECT_NE(f.reason.find(r), std::string::npos) << "'" << r << "' in: " << f.reason;
     EXPECT_TRUE(
         op->all<link::Status>([](const link::Status& s) { return s.kind == StatusKind::switched; }, from).empty());
@@ -182,7 +183,8 @@ TEST_F(SwitchTest, LockedContainerMovesWhenOnlyItsOutsideChanged) {
 
 TEST_F(SwitchTest, RefusedWithoutLock) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", ""));
-  expect_refused(switch_to(counting_with_report()), {"[lock]", "no state is locked"});
+  expect_refused(switch_to(counting_with_report()), link::FeedbackCode::switch_condition,
+                 {"[lock]", "no state is locked"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheLockedStateIsMissingInTheNewVersion) {
@@ -190,7 +192,8 @@ TEST_F(SwitchTest, RefusedWhenTheLockedStateIsMissingInTheNewVersion) {
   Value next = structure;
   next["root"]["initial"] = "counter";
   next["root"]["states"][0]["name"] = "counter";
-  expect_refused(switch_to(next), {"[active_path]", "/count", "does not exist in the new version"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition,
+                 {"[active_path]", "/count", "does not exist in the new version"});
 }
 
 TEST_F(SwitchTest, RefusedWhenAnActiveContainerIsMissingInTheNewVersion) {
@@ -198,7 +201,8 @@ TEST_F(SwitchTest, RefusedWhenAnActiveContainerIsMissingInTheNewVersion) {
   Value next = structure;
   next["root"]["initial"] = "inner";
   next["root"]["states"][0]["name"] = "inner";
-  expect_refused(switch_to(next), {"[active_path]", "/outer", "does not exist in the new version"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition,
+                 {"[active_path]", "/outer", "does not exist in the new version"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheImplementationChanged) {
@@ -206,14 +210,15 @@ TEST_F(SwitchTest, RefusedWhenTheImplementationChanged) {
   Value next = structure;
   next["root"]["states"][0]["implementation"] = "Wait";
   next["root"]["states"][0]["parameters"] = {{"seconds", 1}};
-  expect_refused(switch_to(next), {"[active_path]", "/count", "'Counter'", "'Wait'"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition,
+                 {"[active_path]", "/count", "'Counter'", "'Wait'"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheActiveStateChangedItsParameters) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", "/count"));
   Value next = structure;
   next["root"]["states"][0]["parameters"] = {{"needed", 5}};
-  expect_refused(switch_to(next), {"[active_path]", "/count", "parameters"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition, {"[active_path]", "/count", "parameters"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheLockedContainerChangedInside) {
@@ -225,21 +230,21 @@ TEST_F(SwitchTest, RefusedWhenTheLockedContainerChangedInside) {
                    {"implementation", "Log"},
                    {"parameters", {{"text", "inside"}}},
                    {"transitions", {{"done", "done"}}}});
-  expect_refused(switch_to(next), {"[locked_unchanged]", "/outer"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition, {"[locked_unchanged]", "/outer"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheNewVersionFailsTheConsistencyCheck) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", "/count"));
   Value next = counting_with_report();
   next["root"]["states"][1]["transitions"]["done"] = "nowhere";
-  expect_refused(switch_to(next), {"fails the consistency check", "nowhere"});
+  expect_refused(switch_to(next), link::FeedbackCode::invalid, {"fails the consistency check", "nowhere"});
 }
 
 TEST_F(SwitchTest, RefusedWhenANewKeyHasNoDefault) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", "/count"));
   Value next = structure;
   next["interface"]["input_keys"] = Value::array({"target"});  // a root key nothing gives a value
-  expect_refused(switch_to(next), {"[defaults]", "'target'", "no default"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition, {"[defaults]", "'target'", "no default"});
 }
 
 TEST_F(SwitchTest, RefusedWhenANewStateCannotStart) {
@@ -248,15 +253,16 @@ TEST_F(SwitchTest, RefusedWhenANewStateCannotStart) {
   next["root"]["states"][0]["transitions"]["done"] = "grip";
   next["root"]["states"].push_back(
       {{"name", "grip"}, {"implementation", "Fragile"}, {"transitions", {{"done", "finished"}}}});
-  expect_refused(switch_to(next), {"[start]", "/grip", "no gripper attached"});
+  expect_refused(switch_to(next), link::FeedbackCode::switch_condition, {"[start]", "/grip", "no gripper attached"});
 }
 
 TEST_F(SwitchTest, RefusedWhenMadeAgainstAnotherVersion) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", "/count"));
   auto request = switch_to(counting_with_report());
   request.base = running.behavior + 1;
-  expect_refused(request, {"made against behavior " + std::to_string(running.behavior + 1),
-                           std::to_string(running.behavior) + " runs"});
+  expect_refused(
+      request, link::FeedbackCode::version,
+      {"made against behavior " + std::to_string(running.behavior + 1), std::to_string(running.behavior) + " runs"});
 }
 
 TEST_F(SwitchTest, RefusedWhenThePatchDoesNotApply) {
@@ -264,14 +270,14 @@ TEST_F(SwitchTest, RefusedWhenThePatchDoesNotApply) {
   auto request = switch_to(counting_with_report());
   request.revision = link::Patch{Value::array({{{"op", "test"}, {"path", "/root/initial"}, {"value", "elsewhere"}},
                                                {{"op", "replace"}, {"path", "/root/initial"}, {"value", "count"}}})};
-  expect_refused(request, {"the patch does not apply"});
+  expect_refused(request, link::FeedbackCode::patch, {"the patch does not apply"});
 }
 
 TEST_F(SwitchTest, RefusedWhenTheResultIsNotTheVersionTheSenderMeant) {
   ASSERT_NO_FATAL_FAILURE(run_and_lock("Counting", "/count", "/count"));
   auto request = switch_to(counting_with_report());
   request.hash = "0123456789abcdef";
-  expect_refused(request, {"0123456789abcdef"});
+  expect_refused(request, link::FeedbackCode::version, {"0123456789abcdef"});
 }
 
 TEST_F(SwitchTest, RefusedWhenNothingRuns) {
@@ -280,6 +286,7 @@ TEST_F(SwitchTest, RefusedWhenNothingRuns) {
   const auto f = op->command(link::Switch{0, 0, link::Document{counting_with_report()}, ""});
   EXPECT_FALSE(f.accepted);
   EXPECT_NE(f.reason.find("no behavior"), std::string::npos) << f.reason;
+  EXPECT_EQ(f.code, link::FeedbackCode::not_running);
 }
 
 TEST_F(SwitchTest, AfterRefusalsAValidSwitchStillWorks) {
@@ -287,10 +294,10 @@ TEST_F(SwitchTest, AfterRefusalsAValidSwitchStillWorks) {
   Value broken = structure;
   broken["root"]["states"][0]["implementation"] = "Log";
   broken["root"]["states"][0]["parameters"] = {{"text", "x"}};
-  expect_refused(switch_to(broken), {"[active_path]"});
+  expect_refused(switch_to(broken), link::FeedbackCode::switch_condition, {"[active_path]"});
   auto stale = switch_to(counting_with_report());
   stale.base += 1;
-  expect_refused(stale, {"made against behavior"});
+  expect_refused(stale, link::FeedbackCode::version, {"made against behavior"});
 
   const auto from = op->mark();
   const auto f = op->command(switch_to(counting_with_report()));

@@ -26,12 +26,24 @@ namespace tandem::engine {
 enum class Status : std::uint8_t { ready, started, running, finished, failed, switching, switched, error };
 [[nodiscard]] std::string_view to_string(Status status) noexcept;
 
+/// Why a start or a switch was refused (Status::error), so that a link can tell its clients
+/// without reading the words of `detail`.
+enum class Refusal : std::uint8_t {
+  none,              ///< not refused
+  preparation,       ///< the version could not be checked or built (detail: the diagnostics)
+  busy,              ///< a start while a behavior runs
+  not_running,       ///< a switch while no behavior runs
+  switch_condition,  ///< a switch whose conditions do not hold (detail: which, where)
+};
+
 struct StatusReport {
   Status status = Status::ready;
   std::string behavior;           ///< the behavior's name
   std::uint32_t behavior_id = 0;  ///< id of the running version (hash of its document)
   std::string detail;             ///< outcome when finished; reason when failed or refused
   CommandId command = 0;          ///< the start or switch command this answers, if any
+  Refusal refusal = Refusal::none;
+  std::optional<Autonomy> autonomy;  ///< started: the level the behavior starts with
 };
 
 /// Once per heartbeat period: enough for a station to tell whether its mirror is in sync (the
@@ -143,7 +155,8 @@ private:
   void worker_loop();
   void drain();
   void tick();
-  void report(Status status, std::string detail = {}, CommandId command = 0);
+  void report(Status status, std::string detail = {}, CommandId command = 0, Refusal refusal = Refusal::none,
+              std::optional<Autonomy> autonomy = std::nullopt);
   void beat();
   void check_link();
   void heard();

@@ -24,8 +24,9 @@
 
 namespace tandem::link {
 
-/// Exchanged in hello and welcome; a robot refuses any other version.
-inline constexpr std::uint32_t protocol_version = 1;
+/// Exchanged in hello and welcome; a robot refuses any other version. 2: feedback carries a
+/// refusal code, a started status the autonomy level the behavior starts with.
+inline constexpr std::uint32_t protocol_version = 2;
 /// Command ids stay below 2^53 so that a browser's numbers carry them exactly.
 inline constexpr CommandId max_command_id = (CommandId{1} << 53) - 1;
 
@@ -221,10 +222,11 @@ enum class StatusKind : std::uint8_t {
 
 struct Status {
   StatusKind kind = StatusKind::ready;
-  BehaviorId behavior = 0;  ///< the behavior concerned (switched: the new id), 0 when none
-  std::string name;         ///< the behavior's name, when one concerned
-  std::string detail;       ///< finished: the outcome; failed, error: why
-  CommandId command = 0;    ///< the command that caused it (start, switch), 0 when none
+  BehaviorId behavior = 0;             ///< the behavior concerned (switched: the new id), 0 when none
+  std::string name;                    ///< the behavior's name, when one concerned
+  std::string detail;                  ///< finished: the outcome; failed, error: why
+  CommandId command = 0;               ///< the command that caused it (start, switch), 0 when none
+  std::optional<Autonomy> autonomy{};  ///< started: the level the behavior starts with; none otherwise
   friend bool operator==(const Status&, const Status&) = default;
 };
 
@@ -265,11 +267,51 @@ struct OutcomeHeld {
   std::uint16_t outcome = 0;
   friend bool operator==(const OutcomeHeld&, const OutcomeHeld&) = default;
 };
-/// Exactly one for each command: accepted, or refused and why.
+/// Why a command was refused, for programs (docs/protocol.md, "Refusal codes"); the feedback's
+/// reason says it in words for the operator and may change from one release to the next.
+enum class FeedbackCode : std::uint8_t {
+  none = 0,               ///< accepted
+  malformed = 1,          ///< the message could not be decoded (command 0)
+  unexpected = 2,         ///< no message a client sends once connected, or one this receiver does not take
+  role = 3,               ///< the sender's role may not send it
+  unknown_behavior = 4,   ///< start: the robot has no behavior of that name; send the whole document
+  patch = 5,              ///< start, switch: the patch does not apply to the robot's version
+  version = 6,            ///< start, switch: the robot's version is not the one the command names
+  invalid = 7,            ///< start, switch: the version does not read, fails the check or cannot be built
+  parameters = 8,         ///< start: a parameter the behavior does not take, or a value of the wrong type
+  busy = 9,               ///< start: a behavior runs; or too many commands wait for their feedback
+  not_running = 10,       ///< no behavior runs (switch, get_structure, get_userdata)
+  switch_condition = 11,  ///< switch: a switch condition does not hold (the reason names it and where)
+  rejected = 12,          ///< the behavior refused the command as it is now (the reason says why)
+  unavailable = 13,       ///< a station: no robot, or the link to it is down
+};
+[[nodiscard]] std::string_view to_string(FeedbackCode code) noexcept;
+[[nodiscard]] std::optional<FeedbackCode> parse_feedback_code(std::string_view text) noexcept;
+/// Whether a refused start should come again with the whole document: the robot's version of
+/// the behavior is not the one the sender made its patch (or named its hash) against.
+[[nodiscard]] constexpr bool wants_whole_document(FeedbackCode code) noexcept {
+  return code == FeedbackCode::unknown_behavior || code == FeedbackCode::patch || code == FeedbackCode::version;
+}
+
+/// Exactly one for each command: accepted, or refused and why. Refused: code is never none;
+/// accepted: always none. Made by accept() and refuse(), or with all four fields: a refusal
+/// without its code does not compile.
 struct CommandFeedback {
   CommandId command = 0;  ///< 0 only for a message the robot could not decode
   bool accepted = false;
   std::string reason;
+  FeedbackCode code = FeedbackCode::none;
+
+  CommandFeedback() = default;
+  CommandFeedback(CommandId command_, bool accepted_, std::string reason_, FeedbackCode code_)
+      : command(command_), accepted(accepted_), reason(std::move(reason_)), code(code_) {}
+  /// Accepted; `reason` may say what the command did ("/patrol/go").
+  [[nodiscard]] static CommandFeedback accept(CommandId command, std::string reason = {}) {
+    return {command, true, std::move(reason), FeedbackCode::none};
+  }
+  [[nodiscard]] static CommandFeedback refuse(CommandId command, FeedbackCode code, std::string reason) {
+    return {command, false, std::move(reason), code};
+  }
   friend bool operator==(const CommandFeedback&, const CommandFeedback&) = default;
 };
 struct LogLine {

@@ -41,9 +41,6 @@ public:
   /// The structure of a version; adopted when it is the running one (or, with nothing running,
   /// the last one), ignored otherwise.
   void set_structure(std::shared_ptr<const Structure> structure);
-  /// The level a start asked for, once the robot said it started: the started status does not
-  /// carry it, and the next heartbeat would say it only up to a second later.
-  void set_autonomy(Autonomy level) noexcept { autonomy_ = level; }
   /// The link went down: what the mirror shows may be stale until the next snapshot.
   void link_lost();
   /// The station's own sync was answered (or refused): another resync may be asked for.

@@ -77,7 +77,7 @@ private:
   void on_message(const link::SessionInfo& session, link::Message message);
   void on_start(const link::SessionInfo& session, const link::Start& start);
   void on_switch(const link::SessionInfo& session, const link::Switch& request);
-  void refuse(const link::SessionInfo& session, CommandId command, std::string reason);
+  void refuse(const link::SessionInfo& session, CommandId command, link::FeedbackCode code, std::string reason);
   void accept(SessionId session, CommandId command);
   [[nodiscard]] engine::Preparation prepare(Version version, const BehaviorOptions& options, bool for_switch) const;
   /// Makes `json` the document's JSON: kept when it is (the usual case), else made again.

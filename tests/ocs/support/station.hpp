@@ -143,17 +143,19 @@ inline const std::string kPatrolLonger = [] {
 )";
 }();
 
-/// A robot: an Onboard with a fast heartbeat, its library in `library`, on `port` (0: any).
+/// A robot: an Onboard with a fast heartbeat (unless told otherwise), its library in `library`,
+/// on `port` (0: any).
 class Robot {
 public:
-  explicit Robot(const std::filesystem::path& library, std::uint16_t port = 0) {
+  explicit Robot(const std::filesystem::path& library, std::uint16_t port = 0,
+                 std::chrono::milliseconds heartbeat = std::chrono::milliseconds(200)) {
     onboard::Options options;
     options.server.port = port;
     options.server.robot = "rescue-1";
     options.server.tokens = test_tokens();
     options.server.idle_timeout = std::chrono::milliseconds(20000);
     options.library.push_back(library);
-    options.engine.heartbeat_period = std::chrono::milliseconds(200);
+    options.engine.heartbeat_period = heartbeat;
     options.log = [this](Severity s, const std::string& text) { log.add(s, text); };
     onboard_ = std::make_unique<onboard::Onboard>(clock_, test_registry(), std::move(options));
     onboard_->run_in_thread();
@@ -300,8 +302,11 @@ private:
 class JsonClient {
 public:
   JsonClient(std::uint16_t port, const std::string& token) : ws_(port) {
-    const Value hello = {
-        {"type", "hello"}, {"version", 1}, {"token", token}, {"client", "browser"}, {"encoding", "json"}};
+    const Value hello = {{"type", "hello"},
+                         {"version", link::protocol_version},
+                         {"token", token},
+                         {"client", "browser"},
+                         {"encoding", "json"}};
     if (!ws_.upgraded() || !ws_.send_text(hello.dump())) return;
     if (auto w = next()) welcome_ = *w;
   }

@@ -108,7 +108,7 @@ export class LinkClient {
     }
     this.ws = ws;
     let refused = false;
-    ws.onopen = () => ws.send(JSON.stringify({ type: 'hello', version: 1, token: this.token, client: this.clientName, encoding: 'json' }));
+    ws.onopen = () => ws.send(JSON.stringify({ type: 'hello', version: 2, token: this.token, client: this.clientName, encoding: 'json' }));
     ws.onmessage = (event) => {
       if (typeof event.data !== 'string') return;
       let m: Message;
