@@ -131,6 +131,21 @@ constexpr std::array<std::string_view, 14> kFeedbackCodeNames{
 constexpr std::array<std::string_view, 8> kStatusNames{"ready",  "started",   "running",  "finished",
                                                        "failed", "switching", "switched", "error"};
 
+/// The name of an enumerator numbered as its table (`fallback` beyond it), and back.
+template <class E, std::size_t N>
+constexpr std::string_view name_in(const std::array<std::string_view, N>& names, E value,
+                                   std::string_view fallback) noexcept {
+  const auto i = static_cast<std::size_t>(value);
+  return i < N ? names[i] : fallback;
+}
+template <class E, std::size_t N>
+constexpr std::optional<E> parse_in(const std::array<std::string_view, N>& names, std::string_view text) noexcept {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == text) return static_cast<E>(i);
+  }
+  return std::nullopt;
+}
+
 /// A strong 32-bit mix (the finaliser of MurmurHash3), so that summing mixed ids is a good
 /// order-independent hash of the set.
 constexpr std::uint32_t mix(std::uint32_t h) noexcept {
@@ -183,27 +198,19 @@ std::string_view to_string(RefusalCode code) noexcept {
 }
 
 std::string_view to_string(FeedbackCode code) noexcept {
-  const auto i = static_cast<std::size_t>(code);
-  return i < kFeedbackCodeNames.size() ? kFeedbackCodeNames[i] : "unknown";
+  return name_in(kFeedbackCodeNames, code, "unknown");
 }
 
 std::optional<FeedbackCode> parse_feedback_code(std::string_view text) noexcept {
-  for (std::size_t i = 0; i < kFeedbackCodeNames.size(); ++i) {
-    if (kFeedbackCodeNames[i] == text) return static_cast<FeedbackCode>(i);
-  }
-  return std::nullopt;
+  return parse_in<FeedbackCode>(kFeedbackCodeNames, text);
 }
 
 std::string_view to_string(StatusKind kind) noexcept {
-  const auto i = static_cast<std::size_t>(kind);
-  return i < kStatusNames.size() ? kStatusNames[i] : "error";
+  return name_in(kStatusNames, kind, "error");
 }
 
 std::optional<StatusKind> parse_status_kind(std::string_view text) noexcept {
-  for (std::size_t i = 0; i < kStatusNames.size(); ++i) {
-    if (kStatusNames[i] == text) return static_cast<StatusKind>(i);
-  }
-  return std::nullopt;
+  return parse_in<StatusKind>(kStatusNames, text);
 }
 
 std::span<const MessageType> all_message_types() noexcept {
